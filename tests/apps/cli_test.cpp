@@ -1,0 +1,87 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "../io/temp_dir.h"
+#include "io/curve_csv.h"
+#include "io/labels.h"
+#include "run_program.h"
+
+namespace dvm {
+namespace {
+
+using testing::RunDvm;
+
+TEST(Cli, HelpListsCommandsAndSucceeds) {
+  testing::TempDir dir;
+  const auto r = RunDvm("help", dir.path().string());
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("synth"), std::string::npos);
+  EXPECT_EQ(RunDvm("synth --help", dir.path().string()).exit_code, 0);
+  const auto sub = RunDvm("help synth", dir.path().string());
+  EXPECT_EQ(sub.exit_code, 0);
+  EXPECT_NE(sub.out.find("--pinyin"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitTwoWithOneLine) {
+  testing::TempDir dir;
+  const auto unknown = RunDvm("frobnicate", dir.path().string());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("frobnicate"), std::string::npos);
+  const auto missing = RunDvm("synth --pinyin ba1", dir.path().string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("--output"), std::string::npos);
+  EXPECT_EQ(RunDvm("synth --bogus -o x.csv", dir.path().string()).exit_code, 2);
+  EXPECT_EQ(RunDvm("", dir.path().string()).exit_code, 2);
+}
+
+TEST(Cli, BadInputExitsOneNamingTheFileAndWritesNothing) {
+  testing::TempDir dir;
+  const std::string bad = dir.File("bad.json");
+  std::ofstream(bad) << "{\"format\": \"dvm-model\"}";
+  const std::string out = dir.File("out.csv");
+  const auto r = RunDvm("synth --model " + bad + " --pinyin ba1 -o " + out, dir.path().string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  const auto illegal = RunDvm("synth --pinyin 'ba1 xa1' -o " + out, dir.path().string());
+  EXPECT_EQ(illegal.exit_code, 1);
+  EXPECT_NE(illegal.err.find("xa1"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(Cli, SynthWritesCurvesOnTheLabelsGrid) {
+  testing::TempDir dir;
+  const std::string labels = dir.File("ni3hao3.TextGrid");
+  const std::string out = dir.File("c.csv");
+  auto r = RunDvm("synth --pinyin 'ni3 hao3' --syllable-ms 200 --pause-ms 100 --lead-ms 150 "
+                  "--fps 50 -o " + out + " --labels-out " + labels,
+                  dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const model::Curves c = io::ReadCurves(out);
+  ASSERT_EQ(c.parameters.size(), 4u);
+  EXPECT_DOUBLE_EQ(c.times_ms.front(), 0.0);
+  EXPECT_DOUBLE_EQ(c.times_ms.back(), 150 + 200 + 100 + 200 + 150);
+  EXPECT_DOUBLE_EQ(c.times_ms[1], 20.0);
+  // The same timeline read back from the labels gives the same curves.
+  const std::string again = dir.File("c2.csv");
+  r = RunDvm("synth --labels " + labels + " --step-ms 20 -o " + again, dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(testing::Slurp(out), testing::Slurp(again));
+}
+
+TEST(Cli, PlotWritesAPng) {
+  if (!std::filesystem::exists(std::string(DVM_BIN_DIR) + "/dvm-plot")) GTEST_SKIP();
+  testing::TempDir dir;
+  const std::string png = dir.File("p.png");
+  const auto r = RunDvm("plot --pinyin 'ba1 ma1' -p all -o " + png, dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string bytes = testing::Slurp(png);
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+}
+
+}  // namespace
+}  // namespace dvm
