@@ -6,8 +6,11 @@
 //   build/bin/bench_synth [--repeats N]
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
+#include <cmath>
+#include <utility>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -22,8 +25,9 @@ namespace {
 using dvm::model::Timeline;
 
 // Random syllable-like phones: an initial (40–90 ms) and a final (120–260 ms), a pause of
-// 150–600 ms after one syllable in eight; cut at `phones` phones.
-Timeline MakeTimeline(size_t phones, unsigned seed) {
+// 150–600 ms after one syllable in eight; cut at `phones` phones, then stretched so that
+// the speech spans [300 ms, minutes − 300 ms].
+Timeline MakeTimeline(size_t phones, double minutes, unsigned seed) {
   std::mt19937 rng(seed);
   const auto& initials = dvm::model::InitialVisemes();
   const auto& finals = dvm::model::FinalVisemes();
@@ -37,6 +41,11 @@ Timeline MakeTimeline(size_t phones, unsigned seed) {
     at += a + b;
     if (rng() % 8 == 0) at += pause_ms(rng);
   }
+  const double scale = (minutes * 60000.0 - 600.0) / (t.phones.back().end_ms - 300.0);
+  for (auto& p : t.phones) {
+    p.start_ms = 300.0 + (p.start_ms - 300.0) * scale;
+    p.end_ms = 300.0 + (p.end_ms - 300.0) * scale;
+  }
   return t;
 }
 
@@ -46,13 +55,24 @@ long PeakRssKib() {
   return usage.ru_maxrss;
 }
 
+// CPU time of this thread: the figure that a busy machine does not inflate.
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 double BestSeconds(const dvm::model::VisemeModel& model, const Timeline& t,
-                   const std::vector<double>& times, int repeats, double* checksum) {
+                   const std::vector<double>& times, int repeats, double* checksum,
+                   double* best_wall) {
   double best = 1e30;
+  *best_wall = 1e30;
   for (int r = 0; r < repeats; ++r) {
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = ThreadCpuSeconds();
     const auto curves = dvm::model::Synthesize(model, t, times);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s = ThreadCpuSeconds() - cpu_start;
+    *best_wall = std::min(*best_wall, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     best = std::min(best, s);
     *checksum = 0;
     for (const auto& v : curves.values) for (double x : v) *checksum += x;
@@ -67,9 +87,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--repeats") == 0) repeats = std::max(1, std::atoi(argv[i + 1]));
   }
-  std::printf("synthesis benchmark: 4 parameters at 100 fps, best of %d runs, one core\n", repeats);
-  std::printf("%-28s %8s %8s %10s %12s %14s\n", "case", "phones", "minutes", "ms", "Msamples/s",
-              "vs 20 ms target");
+  std::printf("synthesis benchmark: 4 parameters at 100 fps, best of %d runs, one core (cpu: thread CPU time)\n", repeats);
+  std::printf("%-28s %8s %8s %10s %10s %12s %14s\n", "case", "phones", "minutes", "cpu ms",
+              "wall ms", "Msamples/s", "vs 20 ms target");
   for (double c : {1.0, 1.2}) {
     dvm::model::VisemeModel model = dvm::model::DefaultModel();
     model.exponent_c = c;
@@ -86,19 +106,19 @@ int main(int argc, char** argv) {
         s.right.theta /= std::pow(100.0, c - 1.0);
       }
     }
-    for (size_t phones : {1500u, 3000u}) {
-      const Timeline t = MakeTimeline(phones, 7);
-      const double end = dvm::model::TimelineEndMs(t) + 300;
+    for (const auto& [phones, minutes] : {std::pair{1500u, 5.0}, std::pair{3000u, 10.0}}) {
+      const Timeline t = MakeTimeline(phones, minutes, 7);
+      const double end = minutes * 60000.0;
       const auto times = dvm::model::RegularTimes(0, end, 10.0);
-      double checksum = 0;
-      const double seconds = BestSeconds(model, t, times, repeats, &checksum);
+      double checksum = 0, wall = 0;
+      const double seconds = BestSeconds(model, t, times, repeats, &checksum, &wall);
       const double samples = static_cast<double>(times.size()) * 4;
       char name[64];
       std::snprintf(name, sizeof(name), "default model, c = %.1f", c);
-      std::printf("%-28s %8zu %8.2f %10.2f %12.1f %13.2fx   (checksum %.6f)\n", name, phones,
-                  end / 60000.0, seconds * 1e3, samples / seconds / 1e6, 0.020 / seconds, checksum);
+      std::printf("%-28s %8u %8.2f %10.2f %10.2f %12.1f %13.2fx   (peak RSS %ld KiB, checksum %.6f)\n",
+                  name, phones, end / 60000.0, seconds * 1e3, wall * 1e3, samples / seconds / 1e6,
+                  0.020 / seconds, PeakRssKib(), checksum);
     }
   }
-  std::printf("peak resident memory: %ld KiB\n", PeakRssKib());
   return 0;
 }

@@ -266,15 +266,7 @@ void Blender<T>::ApplyClosureRules(double t_ms) {
     const T log_others = log(others) + plain_max;
 
     const T& theta = ScalarPart(tau) >= 0.0 ? v.theta_before : v.theta_after;
-    const T log_d0 = v.log_alpha - theta * PowAbs(v.closure_window_ms, terms_.exponent_c);
-    const T u = T(1.0) - abs_tau / v.closure_window_ms;  // 1 at the peak, 0 at |τ| = W
-    const T closing = log(v.closure_ratio) + log_others + log(u);
-    T log_d = closing;
-    if (ScalarPart(u) < 1.0) {
-      const T fading = log_d0 + log(T(1.0) - u);
-      const double hi = std::max(ScalarPart(closing), ScalarPart(fading));
-      log_d = hi + log(exp(closing - hi) + exp(fading - hi));
-    }
+    const T log_d = LogClosureDominance(abs_tau, theta, v, terms_.exponent_c, log_others);
     term.log_d = log_d;
     term.log_d_scalar = ScalarPart(log_d);
   }
@@ -400,15 +392,7 @@ inline double Blender<double>::Evaluate(double t_ms, std::vector<TermWeight>* we
     if (!(others > 0.0)) continue;
     const double log_others = std::log(others) + max_log_;
     const double theta = tau >= 0.0 ? v.theta_before : v.theta_after;
-    const double log_d0 = v.log_alpha - theta * fast::PowAbs(v.closure_window_ms, c_);
-    const double u = 1.0 - std::fabs(tau) / v.closure_window_ms;
-    const double closing = std::log(v.closure_ratio) + log_others + std::log(u);
-    double log_d = closing;
-    if (u < 1.0) {
-      const double fading = log_d0 + std::log(1.0 - u);
-      const double top = std::max(closing, fading);
-      log_d = top + std::log(std::exp(closing - top) + std::exp(fading - top));
-    }
+    const double log_d = LogClosureDominance(std::fabs(tau), theta, v, c_, log_others);
     replaced.emplace_back(pos - lo, log_d);
   }
   for (const auto& [k, log_d] : replaced) {

@@ -83,4 +83,21 @@ T LogRightSilence(const T& tau, const SilenceTerms<T>& s, const T& c) {
                                 : T(s.right_log_alpha + power);
 }
 
+// Paper eq. 7, in the log domain: within |τ| < W of a closure viseme's peak its dominance is
+// D0 + (C·S − D0)(1 − |τ|/W), S the sum of all other terms' dominance (log S given) and D0
+// its own dominance at |τ| = W on the same side (θ given for that side).
+template <typename T>
+T LogClosureDominance(const T& abs_tau, const T& theta, const VisemeTerms<T>& v, const T& c,
+                      const T& log_others) {
+  using std::exp;
+  using std::log;
+  const T log_d0 = v.log_alpha - theta * PowAbs(v.closure_window_ms, c);
+  const T u = T(1.0) - abs_tau / v.closure_window_ms;  // 1 at the peak, 0 at |τ| = W
+  const T closing = log(v.closure_ratio) + log_others + log(u);
+  if (!(ScalarPart(u) < 1.0)) return closing;
+  const T fading = log_d0 + log(T(1.0) - u);
+  const double top = ScalarPart(closing) > ScalarPart(fading) ? ScalarPart(closing) : ScalarPart(fading);
+  return top + log(exp(closing - top) + exp(fading - top));
+}
+
 }  // namespace dvm::model

@@ -79,7 +79,7 @@ inline double LogKernel(double x) {
 
 }  // namespace
 
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v3", "default")))
 void ExpInPlace(double* x, size_t n) {
   for (size_t i = 0; i < n; ++i) {
     const double v = x[i];
@@ -88,7 +88,7 @@ void ExpInPlace(double* x, size_t n) {
   }
 }
 
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v3", "default")))
 void LogDominance(const double* tau, const double* log_alpha, const double* theta, double c,
                   size_t n, double* out) {
   if (c == 1.0) {
@@ -103,7 +103,7 @@ void LogDominance(const double* tau, const double* log_alpha, const double* thet
   }
 }
 
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v3", "default")))
 void LogDominanceAt(const double* peak_ms, double t_ms, const double* log_alpha,
                     const double* theta_before, const double* theta_after, double c, size_t n,
                     double* out) {
@@ -125,7 +125,7 @@ void LogDominanceAt(const double* peak_ms, double t_ms, const double* log_alpha,
   }
 }
 
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v3", "default")))
 static void ExpShiftedInPlace(double* x, double shift, size_t n) {
   for (size_t i = 0; i < n; ++i) {
     const double v = x[i] - shift;
@@ -158,6 +158,65 @@ double PowAbs(double a, double c) {
   if (a == 0.0) return 0.0;
   if (c == 1.0) return a;
   return ExpKernel(c * LogKernel(a));
+}
+
+namespace {
+
+// |a|^c with |0|^c = 0, branch-free so that loops around it vectorise.
+inline double PowAbsKernel(double a, double c) {
+  const double nonzero = a > 1e-300 ? 1.0 : 0.0;
+  return nonzero * ExpKernel(c * LogKernel(std::max(a, 1e-300)));
+}
+
+}  // namespace
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void PhoneRow(double peak_ms, double log_alpha, double theta_before, double theta_after,
+              double c, const double* t_ms, size_t n, double* out) {
+  if (c == 1.0) {
+    for (size_t k = 0; k < n; ++k) {
+      const double tau = peak_ms - t_ms[k];
+      out[k] = log_alpha - (tau >= 0.0 ? theta_before : theta_after) * std::fabs(tau);
+    }
+    return;
+  }
+  for (size_t k = 0; k < n; ++k) {
+    const double tau = peak_ms - t_ms[k];
+    const double theta = tau >= 0.0 ? theta_before : theta_after;
+    out[k] = log_alpha - theta * PowAbsKernel(std::fabs(tau), c);
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void SilenceRow(double centre_ms, double log_alpha, double theta, double c, bool left,
+                const double* t_ms, size_t n, double* out) {
+  const double side = left ? 1.0 : -1.0;
+  for (size_t k = 0; k < n; ++k) {
+    const double tau = centre_ms - t_ms[k];
+    const double sign = tau >= 0.0 ? side : -side;
+    const double power = c == 1.0 ? std::fabs(tau) : PowAbsKernel(std::fabs(tau), c);
+    out[k] = log_alpha + sign * theta * power;
+  }
+}
+
+void MinInto(double* a, const double* b, size_t n) {
+  for (size_t k = 0; k < n; ++k) a[k] = std::min(a[k], b[k]);
+}
+
+void MaxInto(double* m, const double* row, size_t n) {
+  for (size_t k = 0; k < n; ++k) m[k] = std::max(m[k], row[k]);
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void AccumulateRow(const double* row, const double* shift, double target, size_t n,
+                   double* num, double* den) {
+  for (size_t k = 0; k < n; ++k) {
+    const double v = row[k] - shift[k];
+    const double keep = v >= -700.0 ? 1.0 : 0.0;
+    const double w = keep * ExpKernel(std::max(v, -700.0));
+    num[k] += w * target;
+    den[k] += w;
+  }
 }
 
 }  // namespace dvm::model::fast

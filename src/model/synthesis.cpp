@@ -1,5 +1,8 @@
 #include "model/synthesis.h"
 
+#include "model/curve_blender.h"
+
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -78,10 +81,14 @@ Curves Synthesize(const VisemeModel& model, const Timeline& timeline,
   for (size_t p = 0; p < model.parameters.size(); ++p) {
     const ParameterTerms<double> terms =
         TermsForParameter(model, compiled.slot_visemes, model.parameters[p]);
-    Blender<double> blend(compiled.layout, terms, options);
-    std::vector<double>& out = curves.values[p];
-    out.resize(times_ms.size());
-    for (size_t i = 0; i < times_ms.size(); ++i) out[i] = blend.At(times_ms[i]);
+    if (std::is_sorted(times_ms.begin(), times_ms.end())) {
+      BlendCurve(compiled.layout, terms, times_ms, &curves.values[p], options);
+    } else {
+      Blender<double> blend(compiled.layout, terms, options);
+      std::vector<double>& out = curves.values[p];
+      out.resize(times_ms.size());
+      for (size_t i = 0; i < times_ms.size(); ++i) out[i] = blend.At(times_ms[i]);
+    }
   }
   return curves;
 }
