@@ -92,9 +92,18 @@ void BlendCurve(const UtteranceLayout& layout, const ParameterTerms<double>& ter
     rows.Clear();
     std::fill(max_log.begin(), max_log.end(), -kInf);
 
-    auto add_phones = [&](size_t lo, size_t hi) {
+    // With skip_below finite, a phone is left out when its own bound at the chunk's nearest
+    // sample lies below it (and no closure window reaches the chunk).
+    auto add_phones = [&](size_t lo, size_t hi, double skip_below) {
       for (size_t j = lo; j < hi; ++j) {
         const VisemeTerms<double>& v = *phones[j].terms;
+        const double peak = phones[j].peak_ms;
+        const double d = peak < t_first ? t_first - peak : (peak > t_last ? peak - t_last : 0.0);
+        const double theta = peak < t_first ? v.theta_after : v.theta_before;
+        if (!(v.has_closure && d < v.closure_window_ms) &&
+            v.log_alpha - theta * fast::PowAbs(d, c) < skip_below) {
+          continue;
+        }
         double* row = rows.Add(v.target, v.has_closure ? static_cast<int>(j) : -1);
         fast::PhoneRow(phones[j].peak_ms, v.log_alpha, v.theta_before, v.theta_after, c, t,
                        k_count, row);
@@ -138,7 +147,7 @@ void BlendCurve(const UtteranceLayout& layout, const ParameterTerms<double>& ter
         std::lower_bound(peaks.begin(), peaks.end(), t_first - kNearMs) - peaks.begin());
     const size_t near_hi = static_cast<size_t>(
         std::upper_bound(peaks.begin(), peaks.end(), t_last + kNearMs) - peaks.begin());
-    add_phones(near_lo, near_hi);
+    add_phones(near_lo, near_hi, -kInf);
     size_t pause_lo = 0, pause_hi = 0;
     if (pauses > 0) {
       pause_range(t_first - kNearMs, t_last + kNearMs, 0.0, 0.0, &pause_lo, &pause_hi);
@@ -162,8 +171,8 @@ void BlendCurve(const UtteranceLayout& layout, const ParameterTerms<double>& ter
           std::lower_bound(peaks.begin(), peaks.end(), t_first - before) - peaks.begin());
       const size_t hi = static_cast<size_t>(
           std::upper_bound(peaks.begin(), peaks.end(), t_last + after) - peaks.begin());
-      add_phones(lo, std::min(near_lo, hi));
-      add_phones(std::max(near_hi, lo), hi);
+      add_phones(lo, std::min(near_lo, hi), floor);
+      add_phones(std::max(near_hi, lo), hi, floor);
     }
     // Before its right centre a pause is below its (decaying) right term, after its left
     // centre below its left term; the leading and trailing silences likewise.

@@ -1,0 +1,305 @@
+// Live capture from a V4L2 camera with raw ioctls (no libavdevice on Debian's build
+// machines): memory-mapped streaming buffers, YUYV (converted by libswscale) or MJPEG
+// (decoded by libavcodec). Next() always hands out the newest buffer the driver holds;
+// older ready buffers are returned to the driver unused and counted as dropped, and gaps
+// in the driver's sequence numbers (frames it lost itself) are counted too.
+
+#include <fcntl.h>
+#include <linux/videodev2.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include "media/av_error.h"
+#include "media/av_handles.h"
+#include "media/frame_converter.h"
+#include "media/video_reader.h"
+
+
+namespace dvm::media {
+namespace {
+
+constexpr int kBufferCount = 4;
+constexpr int kFrameTimeoutMs = 3000;
+
+int RetryIoctl(int fd, unsigned long request, void* argument) {
+  int status;
+  do {
+    status = ioctl(fd, request, argument);
+  } while (status == -1 && errno == EINTR);
+  return status;
+}
+
+class V4l2Source final : public FrameSource {
+ public:
+  V4l2Source(const std::string& device, const FrameSourceOptions& options)
+      : device_(device), name_("v4l2:" + device), format_(options.format) {
+    fd_ = open(device.c_str(), O_RDWR | O_NONBLOCK);
+    if (fd_ < 0) Fail("cannot open camera");
+    try {
+      Configure(options);
+      MapBuffers();
+      StartStreaming();
+    } catch (...) {
+      Release();
+      throw;
+    }
+  }
+
+  ~V4l2Source() override { Release(); }
+
+  bool Next(VideoFrame* out) override {
+    while (!NextBuffer(out)) {
+    }
+    ++report_.frames_delivered;
+    return true;
+  }
+
+  const FrameSourceReport& report() const override { return report_; }
+  double nominal_fps() const override { return fps_; }
+  double stream_start_ms() const override { return 0.0; }
+  const std::string& name() const override { return name_; }
+
+ private:
+  // Waits for the newest buffer and converts it; false when it had to be skipped.
+  bool NextBuffer(VideoFrame* out) {
+    v4l2_buffer newest{};
+    bool have = false;
+    while (!have) {
+      pollfd waiting{fd_, POLLIN, 0};
+      const int ready = poll(&waiting, 1, kFrameTimeoutMs);
+      if (ready < 0 && errno == EINTR) continue;
+      if (ready < 0) Fail("cannot wait for a frame");
+      if (ready == 0) {
+        throw std::runtime_error("'" + name_ + "': no frame for " +
+                                 std::to_string(kFrameTimeoutMs) + " ms");
+      }
+      // Take every ready buffer; keep the newest, give the rest straight back.
+      while (true) {
+        v4l2_buffer buffer{};
+        buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+        buffer.memory = V4L2_MEMORY_MMAP;
+        if (RetryIoctl(fd_, VIDIOC_DQBUF, &buffer) < 0) {
+          if (errno == EAGAIN) break;
+          Fail("cannot dequeue a frame");
+        }
+        if (have) {
+          ++report_.frames_dropped;
+          Requeue(&newest);
+        }
+        newest = buffer;
+        have = true;
+      }
+    }
+    CountSequenceGap(newest.sequence);
+    const bool damaged = (newest.flags & V4L2_BUF_FLAG_ERROR) != 0;
+    bool delivered = false;
+    if (damaged) {
+      ++report_.frames_damaged;
+      if (report_.messages.size() < 20) {
+        report_.messages.push_back("'" + name_ + "': frame " + std::to_string(newest.sequence) +
+                                   " flagged as damaged by the driver: skipped");
+      }
+    } else {
+      delivered = ConvertBuffer(newest, out);
+    }
+    const double time_ms = static_cast<double>(newest.timestamp.tv_sec) * 1000.0 +
+                           static_cast<double>(newest.timestamp.tv_usec) / 1000.0;
+    if (first_time_ms_ < 0) first_time_ms_ = time_ms;
+    out->pts_ms = time_ms - first_time_ms_;
+    out->frame_index = static_cast<long>(newest.sequence - first_sequence_);
+    Requeue(&newest);
+    return delivered;
+  }
+
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw std::runtime_error("'" + name_ + "': " + what + ": " + std::strerror(errno));
+  }
+
+  void Configure(const FrameSourceOptions& options) {
+    v4l2_capability capability{};
+    if (RetryIoctl(fd_, VIDIOC_QUERYCAP, &capability) < 0) Fail("not a V4L2 device");
+    const uint32_t caps = (capability.capabilities & V4L2_CAP_DEVICE_CAPS) != 0
+                              ? capability.device_caps
+                              : capability.capabilities;
+    if ((caps & V4L2_CAP_VIDEO_CAPTURE) == 0 || (caps & V4L2_CAP_STREAMING) == 0) {
+      throw std::invalid_argument("'" + name_ + "' cannot stream video capture");
+    }
+    v4l2_format format{};
+    format.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    format.fmt.pix.width = static_cast<uint32_t>(options.capture_width);
+    format.fmt.pix.height = static_cast<uint32_t>(options.capture_height);
+    format.fmt.pix.pixelformat = V4L2_PIX_FMT_YUYV;
+    format.fmt.pix.field = V4L2_FIELD_NONE;
+    if (RetryIoctl(fd_, VIDIOC_S_FMT, &format) < 0) Fail("cannot set the capture format");
+    if (format.fmt.pix.pixelformat != V4L2_PIX_FMT_YUYV) {
+      format.fmt.pix.pixelformat = V4L2_PIX_FMT_MJPEG;
+      if (RetryIoctl(fd_, VIDIOC_S_FMT, &format) < 0 ||
+          format.fmt.pix.pixelformat != V4L2_PIX_FMT_MJPEG) {
+        throw std::invalid_argument("'" + name_ + "' offers neither YUYV nor MJPEG");
+      }
+      OpenMjpegDecoder();
+    }
+    pixel_format_ = format.fmt.pix.pixelformat;
+    width_ = static_cast<int>(format.fmt.pix.width);
+    height_ = static_cast<int>(format.fmt.pix.height);
+    bytes_per_line_ = static_cast<int>(format.fmt.pix.bytesperline);
+
+    v4l2_streamparm parameters{};
+    parameters.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    parameters.parm.capture.timeperframe.numerator = 1000;
+    parameters.parm.capture.timeperframe.denominator =
+        static_cast<uint32_t>(std::lround(options.capture_fps * 1000.0));
+    fps_ = options.capture_fps;
+    if (RetryIoctl(fd_, VIDIOC_S_PARM, &parameters) == 0 &&
+        parameters.parm.capture.timeperframe.numerator > 0) {
+      fps_ = static_cast<double>(parameters.parm.capture.timeperframe.denominator) /
+             parameters.parm.capture.timeperframe.numerator;
+    }
+  }
+
+  void OpenMjpegDecoder() {
+    const AVCodec* codec = avcodec_find_decoder(AV_CODEC_ID_MJPEG);
+    if (codec == nullptr) throw std::runtime_error("no MJPEG decoder in libavcodec");
+    decoder_.reset(avcodec_alloc_context3(codec));
+    decoded_.reset(av_frame_alloc());
+    packet_.reset(av_packet_alloc());
+    if (!decoder_ || !decoded_ || !packet_) {
+      throw std::runtime_error("out of memory opening '" + name_ + "'");
+    }
+    decoder_->thread_count = 1;
+    ThrowIfAvError(avcodec_open2(decoder_.get(), codec, nullptr), "cannot open the MJPEG decoder");
+  }
+
+  void MapBuffers() {
+    v4l2_requestbuffers request{};
+    request.count = kBufferCount;
+    request.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    request.memory = V4L2_MEMORY_MMAP;
+    if (RetryIoctl(fd_, VIDIOC_REQBUFS, &request) < 0 || request.count < 2) {
+      Fail("cannot get streaming buffers");
+    }
+    for (uint32_t i = 0; i < request.count; ++i) {
+      v4l2_buffer buffer{};
+      buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+      buffer.memory = V4L2_MEMORY_MMAP;
+      buffer.index = i;
+      if (RetryIoctl(fd_, VIDIOC_QUERYBUF, &buffer) < 0) Fail("cannot query a buffer");
+      void* start = mmap(nullptr, buffer.length, PROT_READ | PROT_WRITE, MAP_SHARED, fd_,
+                         buffer.m.offset);
+      if (start == MAP_FAILED) Fail("cannot map a buffer");
+      buffers_.push_back({start, buffer.length});
+      Requeue(&buffer);
+    }
+  }
+
+  void StartStreaming() {
+    v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    if (RetryIoctl(fd_, VIDIOC_STREAMON, &type) < 0) Fail("cannot start streaming");
+    streaming_ = true;
+  }
+
+  void Requeue(v4l2_buffer* buffer) {
+    if (RetryIoctl(fd_, VIDIOC_QBUF, buffer) < 0) Fail("cannot queue a buffer");
+  }
+
+  void CountSequenceGap(uint32_t sequence) {
+    if (have_sequence_ && sequence > last_sequence_ + 1) {
+      report_.frames_dropped += static_cast<long>(sequence - last_sequence_ - 1);
+    }
+    if (!have_sequence_) first_sequence_ = sequence;
+    have_sequence_ = true;
+    last_sequence_ = sequence;
+  }
+
+  // Returns false (and reports) when an MJPEG buffer does not decode.
+  bool ConvertBuffer(const v4l2_buffer& buffer, VideoFrame* out) {
+    auto* bytes = static_cast<uint8_t*>(buffers_[buffer.index].start);
+    if (pixel_format_ == V4L2_PIX_FMT_YUYV) {
+      // A borrowed view of the mapped buffer: the frame owns no data.
+      FramePtr view(av_frame_alloc());
+      if (!view) throw std::runtime_error("out of memory");
+      view->width = width_;
+      view->height = height_;
+      view->format = AV_PIX_FMT_YUYV422;
+      view->data[0] = bytes;
+      view->linesize[0] = bytes_per_line_;
+      converter_.Convert(view.get(), format_, out);
+      view->data[0] = nullptr;
+      return true;
+    }
+    packet_->data = bytes;
+    packet_->size = static_cast<int>(buffer.bytesused);
+    int status = avcodec_send_packet(decoder_.get(), packet_.get());
+    if (status >= 0) status = avcodec_receive_frame(decoder_.get(), decoded_.get());
+    packet_->data = nullptr;
+    packet_->size = 0;
+    if (status < 0) {
+      ++report_.frames_damaged;
+      if (report_.messages.size() < 20) {
+        report_.messages.push_back("'" + name_ + "': MJPEG frame " +
+                                   std::to_string(buffer.sequence) + " did not decode (" +
+                                   AvErrorText(status) + "): skipped");
+      }
+      return false;
+    }
+    converter_.Convert(decoded_.get(), format_, out);
+    av_frame_unref(decoded_.get());
+    return true;
+  }
+
+  void Release() {
+    if (streaming_) {
+      v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+      RetryIoctl(fd_, VIDIOC_STREAMOFF, &type);
+      streaming_ = false;
+    }
+    for (const Mapping& mapping : buffers_) munmap(mapping.start, mapping.length);
+    buffers_.clear();
+    if (fd_ >= 0) close(fd_);
+    fd_ = -1;
+  }
+
+  struct Mapping {
+    void* start;
+    size_t length;
+  };
+
+  std::string device_;
+  std::string name_;
+  PixelFormat format_;
+  int fd_ = -1;
+  uint32_t pixel_format_ = 0;
+  int width_ = 0;
+  int height_ = 0;
+  int bytes_per_line_ = 0;
+  double fps_ = 0.0;
+  bool streaming_ = false;
+  std::vector<Mapping> buffers_;
+  CodecContextPtr decoder_;  // MJPEG only
+  FramePtr decoded_;
+  PacketPtr packet_;
+  FrameConverter converter_;
+  bool have_sequence_ = false;
+  uint32_t first_sequence_ = 0;
+  uint32_t last_sequence_ = 0;
+  double first_time_ms_ = -1.0;
+  FrameSourceReport report_;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSource> OpenV4l2Source(const std::string& device,
+                                            const FrameSourceOptions& options) {
+  if (device.empty()) throw std::invalid_argument("v4l2: no device given (v4l2:/dev/video0)");
+  return std::make_unique<V4l2Source>(device, options);
+}
+
+}  // namespace dvm::media

@@ -1,0 +1,330 @@
+#include "media/video_reader.h"
+
+#include <condition_variable>
+#include <cmath>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+
+#include "media/av_error.h"
+#include "media/av_handles.h"
+#include "media/frame_converter.h"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/avutil.h>
+#include <libavutil/log.h>
+}
+
+namespace dvm::media {
+namespace {
+
+constexpr size_t kMaxMessages = 20;
+
+void AddMessage(FrameSourceReport* report, std::string message) {
+  if (report->messages.size() < kMaxMessages) report->messages.push_back(std::move(message));
+}
+
+// A file, "-" (stdin) or a FIFO, decoded by libavformat/libavcodec.
+class DecodedSource final : public FrameSource {
+ public:
+  DecodedSource(const std::string& input, const FrameSourceOptions& options)
+      : name_(input == "-" ? "stdin" : input), format_(options.format) {
+    const std::string url = input == "-" ? "pipe:0" : input;
+    AVFormatContext* raw_format = nullptr;
+    ThrowIfAvError(avformat_open_input(&raw_format, url.c_str(), nullptr, nullptr),
+                   "cannot open video '" + name_ + "'");
+    format_context_.reset(raw_format);
+    ThrowIfAvError(avformat_find_stream_info(format_context_.get(), nullptr),
+                   "cannot read the streams of '" + name_ + "'");
+    const AVCodec* codec = nullptr;
+    stream_index_ =
+        av_find_best_stream(format_context_.get(), AVMEDIA_TYPE_VIDEO, -1, -1, &codec, 0);
+    if (stream_index_ == AVERROR_STREAM_NOT_FOUND) {
+      throw std::invalid_argument("'" + name_ + "' is not a video: it has no video stream");
+    }
+    if (stream_index_ < 0 || codec == nullptr) {
+      throw std::invalid_argument("'" + name_ + "': no decoder for its video stream");
+    }
+    AVStream* stream = format_context_->streams[stream_index_];
+    codec_context_.reset(avcodec_alloc_context3(codec));
+    if (!codec_context_) throw std::runtime_error("out of memory opening '" + name_ + "'");
+    ThrowIfAvError(avcodec_parameters_to_context(codec_context_.get(), stream->codecpar),
+                   "cannot set up the decoder for '" + name_ + "'");
+    codec_context_->thread_count = options.single_threaded_decode ? 1 : 0;
+    codec_context_->pkt_timebase = stream->time_base;
+    ThrowIfAvError(avcodec_open2(codec_context_.get(), codec, nullptr),
+                   "cannot open the " + std::string(codec->name) + " decoder for '" + name_ +
+                       "'");
+    time_base_s_ = av_q2d(stream->time_base);
+    const AVRational rate = stream->avg_frame_rate.num > 0 ? stream->avg_frame_rate
+                                                           : stream->r_frame_rate;
+    fps_ = rate.num > 0 && rate.den > 0 ? av_q2d(rate) : 0.0;
+    if (stream->start_time != AV_NOPTS_VALUE) {
+      start_pts_ = stream->start_time;
+      have_start_ = true;
+    }
+    packet_.reset(av_packet_alloc());
+    frame_.reset(av_frame_alloc());
+    if (!packet_ || !frame_) throw std::runtime_error("out of memory opening '" + name_ + "'");
+  }
+
+  bool Next(VideoFrame* out) override {
+    while (true) {
+      if (ReceiveFrame(out)) return true;
+      if (flushed_) return false;
+      FeedPacket();
+    }
+  }
+
+  const FrameSourceReport& report() const override { return report_; }
+  double nominal_fps() const override { return fps_; }
+  double stream_start_ms() const override {
+    return have_start_ ? static_cast<double>(start_pts_) * time_base_s_ * 1000.0 : 0.0;
+  }
+  const std::string& name() const override { return name_; }
+
+ private:
+  // Sends the next packet of our stream to the decoder (or the flush at the end).
+  void FeedPacket() {
+    while (true) {
+      const int status = av_read_frame(format_context_.get(), packet_.get());
+      if (status == AVERROR_EOF || status == AVERROR_INVALIDDATA) {
+        // A truncated or garbled tail ends the stream; what was decoded stands.
+        if (status != AVERROR_EOF) {
+          ++report_.frames_damaged;
+          AddMessage(&report_, "'" + name_ + "': unreadable data after frame " +
+                                   std::to_string(next_index_) + ": stopped there");
+        }
+        avcodec_send_packet(codec_context_.get(), nullptr);
+        flushed_ = true;
+        return;
+      }
+      ThrowIfAvError(status, "cannot read '" + name_ + "'");
+      if (packet_->stream_index != stream_index_) {
+        av_packet_unref(packet_.get());
+        continue;
+      }
+      const int sent = avcodec_send_packet(codec_context_.get(), packet_.get());
+      const int64_t pts = packet_->pts;
+      av_packet_unref(packet_.get());
+      if (sent < 0 && sent != AVERROR(EAGAIN)) {
+        ++report_.frames_damaged;
+        AddMessage(&report_, "'" + name_ + "': damaged packet" +
+                                 (pts == AV_NOPTS_VALUE ? std::string()
+                                                        : " at " + FormatMs(PtsToMs(pts))) +
+                                 " skipped (" + AvErrorText(sent) + ")");
+      }
+      return;
+    }
+  }
+
+  bool ReceiveFrame(VideoFrame* out) {
+    while (true) {
+      const int status = avcodec_receive_frame(codec_context_.get(), frame_.get());
+      if (status == AVERROR(EAGAIN) || status == AVERROR_EOF) return false;
+      if (status < 0) {
+        ++report_.frames_damaged;
+        AddMessage(&report_, "'" + name_ + "': frame " + std::to_string(next_index_) +
+                                 " could not be decoded (" + AvErrorText(status) + ")");
+        continue;
+      }
+      const long index = next_index_++;
+      double pts_ms = last_pts_ms_ + (fps_ > 0 ? 1000.0 / fps_ : 40.0);
+      const int64_t pts = frame_->best_effort_timestamp;
+      if (pts != AV_NOPTS_VALUE) {
+        if (!have_start_) {
+          start_pts_ = pts;
+          have_start_ = true;
+        }
+        pts_ms = PtsToMs(pts);
+      } else if (index == 0) {
+        pts_ms = stream_start_ms();
+      }
+      last_pts_ms_ = pts_ms;
+      const bool corrupt = frame_->decode_error_flags != 0 ||
+                           (frame_->flags & AV_FRAME_FLAG_CORRUPT) != 0;
+      if (corrupt) {
+        ++report_.frames_damaged;
+        AddMessage(&report_, "'" + name_ + "': frame " + std::to_string(index) + " at " +
+                                 FormatMs(pts_ms) + " is damaged: skipped");
+        av_frame_unref(frame_.get());
+        continue;
+      }
+      converter_.Convert(frame_.get(), format_, out);
+      out->frame_index = index;
+      out->pts_ms = pts_ms;
+      av_frame_unref(frame_.get());
+      ++report_.frames_delivered;
+      return true;
+    }
+  }
+
+  double PtsToMs(int64_t pts) const { return static_cast<double>(pts) * time_base_s_ * 1000.0; }
+  static std::string FormatMs(double ms) {
+    return std::to_string(static_cast<long>(std::lround(ms))) + " ms";
+  }
+
+  std::string name_;
+  PixelFormat format_;
+  InputFormatPtr format_context_;
+  CodecContextPtr codec_context_;
+  PacketPtr packet_;
+  FramePtr frame_;
+  FrameConverter converter_;
+  int stream_index_ = -1;
+  double time_base_s_ = 0.0;
+  double fps_ = 0.0;
+  int64_t start_pts_ = 0;
+  bool have_start_ = false;
+  bool flushed_ = false;
+  long next_index_ = 0;
+  double last_pts_ms_ = 0.0;
+  FrameSourceReport report_;
+};
+
+// Decodes on its own thread into a short queue; the oldest frame goes when it is full.
+class LiveSource final : public FrameSource {
+ public:
+  LiveSource(std::unique_ptr<FrameSource> inner, int queue_frames)
+      : inner_(std::move(inner)), capacity_(static_cast<size_t>(queue_frames)),
+        name_(inner_->name()), fps_(inner_->nominal_fps()),
+        start_ms_(inner_->stream_start_ms()) {
+    worker_ = std::thread([this] { Produce(); });
+  }
+
+  ~LiveSource() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    worker_.join();
+  }
+
+  bool Next(VideoFrame* frame) override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return !queue_.empty() || done_; });
+    if (queue_.empty()) {
+      report_ = inner_report_;
+      report_.frames_dropped += dropped_;
+      if (error_) std::rethrow_exception(error_);
+      return false;
+    }
+    std::swap(*frame, queue_.front());
+    spare_ = std::move(queue_.front());
+    queue_.pop_front();
+    ++delivered_;
+    report_ = inner_report_;
+    report_.frames_delivered = delivered_;
+    report_.frames_dropped += dropped_;
+    return true;
+  }
+
+  const FrameSourceReport& report() const override { return report_; }
+  double nominal_fps() const override { return fps_; }
+  double stream_start_ms() const override { return start_ms_; }
+  const std::string& name() const override { return name_; }
+
+ private:
+  void Produce() {
+    try {
+      while (true) {
+        VideoFrame frame;
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (stop_) break;
+          frame = std::move(spare_);
+        }
+        if (!inner_->Next(&frame)) break;
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (queue_.size() >= capacity_) {
+          queue_.pop_front();
+          ++dropped_;
+        }
+        queue_.push_back(std::move(frame));
+        inner_report_ = inner_->report();
+        changed_.notify_all();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    inner_report_ = inner_->report();
+    done_ = true;
+    changed_.notify_all();
+  }
+
+  std::unique_ptr<FrameSource> inner_;
+  size_t capacity_;
+  std::string name_;
+  double fps_;
+  double start_ms_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<VideoFrame> queue_;
+  VideoFrame spare_;
+  bool stop_ = false;
+  bool done_ = false;
+  long dropped_ = 0;
+  long delivered_ = 0;
+  std::exception_ptr error_;
+  FrameSourceReport inner_report_;
+  FrameSourceReport report_;
+  std::thread worker_;
+};
+
+}  // namespace
+
+void SilenceLibavLog() { av_log_set_level(AV_LOG_QUIET); }
+
+int ChannelCount(PixelFormat format) { return format == PixelFormat::kBgr24 ? 3 : 1; }
+
+bool FrameSourceOptions::IsValid(std::string* why) const {
+  auto fail = [why](const char* reason) {
+    if (why != nullptr) *why = reason;
+    return false;
+  };
+  if (live_queue_frames < 1) return fail("live_queue_frames must be at least 1");
+  if (capture_width < 16 || capture_height < 16 || capture_width > 8192 ||
+      capture_height > 8192) {
+    return fail("capture size must be between 16 and 8192 pixels a side");
+  }
+  if (!(capture_fps > 0.0 && capture_fps <= 1000.0)) {
+    return fail("capture fps must be in (0, 1000]");
+  }
+  return true;
+}
+
+std::unique_ptr<FrameSource> OpenDecodedSource(const std::string& path_or_dash,
+                                               const FrameSourceOptions& options) {
+  return std::make_unique<DecodedSource>(path_or_dash, options);
+}
+
+std::unique_ptr<FrameSource> MakeLiveSource(std::unique_ptr<FrameSource> inner,
+                                            int queue_frames) {
+  if (!inner) throw std::invalid_argument("MakeLiveSource: no source");
+  if (queue_frames < 1) throw std::invalid_argument("MakeLiveSource: queue must hold a frame");
+  return std::make_unique<LiveSource>(std::move(inner), queue_frames);
+}
+
+std::unique_ptr<FrameSource> OpenFrameSource(const std::string& input,
+                                             const FrameSourceOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("frame source options: " + why);
+  if (input.empty()) throw std::invalid_argument("no video input given");
+  const std::string v4l2_prefix = "v4l2:";
+  if (input.compare(0, v4l2_prefix.size(), v4l2_prefix) == 0) {
+    return OpenV4l2Source(input.substr(v4l2_prefix.size()), options);
+  }
+  auto source = OpenDecodedSource(input, options);
+  if (options.live) return MakeLiveSource(std::move(source), options.live_queue_frames);
+  return source;
+}
+
+}  // namespace dvm::media
