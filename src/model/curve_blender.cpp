@@ -11,7 +11,8 @@
 namespace dvm::model {
 namespace {
 
-constexpr size_t kChunk = 128;
+// Samples per chunk (64 at 100 fps = 0.64 s), chosen by bench_synth among 32…256.
+constexpr size_t kChunk = 64;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct SortedPhone {
@@ -142,7 +143,7 @@ void BlendCurve(const UtteranceLayout& layout, const ParameterTerms<double>& ter
 
     // First the terms near the chunk: they give a floor under the largest term of every
     // sample. Then whatever the bound cannot rule out against that floor.
-    constexpr double kNearMs = 400.0;
+    constexpr double kNearMs = 300.0;
     const size_t near_lo = static_cast<size_t>(
         std::lower_bound(peaks.begin(), peaks.end(), t_first - kNearMs) - peaks.begin());
     const size_t near_hi = static_cast<size_t>(
