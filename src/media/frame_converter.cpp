@@ -54,10 +54,36 @@ void FrameConverter::Convert(const AVFrame* frame, PixelFormat format, VideoFram
       context_.release(), frame->width, frame->height, source_format, frame->width,
       frame->height, target, SWS_BILINEAR | SWS_FULL_CHR_H_INT | SWS_ACCURATE_RND, nullptr,
       nullptr, nullptr);
+  // (A new geometry or format may get a new context at the old address: compare them.)
+  const bool fresh = frame->width != details_width_ || frame->height != details_height_ ||
+                     frame->format != details_format_ || static_cast<int>(target) != details_target_;
+  details_width_ = frame->width;
+  details_height_ = frame->height;
+  details_format_ = frame->format;
+  details_target_ = static_cast<int>(target);
   context_.reset(context);
   if (context == nullptr) {
     throw std::runtime_error(std::string("cannot convert frames from pixel format ") +
                              std::to_string(frame->format));
+  }
+  // swscale reads only the pixel format: a plain yuv420p frame tagged full range (a y4m
+  // stream with XCOLORRANGE=FULL, many phone videos) or BT.709 must be told so.
+  const bool j_format = source_format == AV_PIX_FMT_YUVJ420P ||
+                        source_format == AV_PIX_FMT_YUVJ422P ||
+                        source_format == AV_PIX_FMT_YUVJ444P;
+  const int range = j_format || frame->color_range == AVCOL_RANGE_JPEG ? 1 : 0;
+  const int matrix = frame->colorspace == AVCOL_SPC_BT709 ? SWS_CS_ITU709 : SWS_CS_DEFAULT;
+  if (fresh || range != details_range_ || matrix != details_matrix_) {
+    int* inverse_table = nullptr;
+    int* table = nullptr;
+    int source_range = 0, target_range = 0, brightness = 0, contrast = 0, saturation = 0;
+    if (sws_getColorspaceDetails(context, &inverse_table, &source_range, &table, &target_range,
+                                 &brightness, &contrast, &saturation) >= 0) {
+      sws_setColorspaceDetails(context, sws_getCoefficients(matrix), range, table, target_range,
+                               brightness, contrast, saturation);
+    }
+    details_range_ = range;
+    details_matrix_ = matrix;
   }
   uint8_t* planes[4] = {out->pixels.data(), nullptr, nullptr, nullptr};
   int strides[4] = {frame->width * channels, 0, 0, 0};

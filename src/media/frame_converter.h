@@ -26,6 +26,10 @@ class FrameConverter {
     void operator()(SwsContext* context) const;
   };
   std::unique_ptr<SwsContext, SwsFreer> context_;
+  // The colour details last given to context_ (range, matrix), to set them only on change.
+  int details_range_ = -1;
+  int details_matrix_ = -1;
+  int details_width_ = -1, details_height_ = -1, details_format_ = -1, details_target_ = -1;
 };
 
 }  // namespace dvm::media

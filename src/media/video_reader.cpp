@@ -211,6 +211,7 @@ class LiveSource final : public FrameSource {
     changed_.wait(lock, [this] { return !queue_.empty() || done_; });
     if (queue_.empty()) {
       report_ = inner_report_;
+      report_.frames_delivered = delivered_;
       report_.frames_dropped += dropped_;
       if (error_) std::rethrow_exception(error_);
       return false;

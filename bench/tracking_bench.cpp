@@ -1,0 +1,278 @@
+// bench_tracking [--accuracy] [--speed] [--live] [--frames N] [--seeds N]
+// bench_tracking --dump WIDTH splines|ellipses NOISE BLUR DIR   (one case, frame by frame)
+//
+// Accuracy: drawn mouths (tests/tracking/drawn_mouth.h: ellipses and splines, two noise
+// levels, mouths 40 to 160 px, several seeds), encoded as H.264 (CRF 23), tracked from
+// the file, compared with the drawn truth; the table ends with the targets.
+// Speed: every GRID clip, `ffmpeg -threads 1 -i … -f null -` against `TrackVideo`
+// (decode + track + CSV write, one decoding thread) in the same run, best of 3 each.
+// Live: a GRID clip fed into a FIFO by `ffmpeg -re` as y4m, tracked in live mode: work per
+// frame and drops. Memory: peak RSS after a 3 s clip and after the same clip looped 40×.
+// With no option all parts run.
+
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tracking/drawn_mouth.h"
+#include "tracking/track_video.h"
+
+namespace fs = std::filesystem;
+using dvm::testing::DrawOptions;
+using dvm::testing::DrawStyle;
+using dvm::testing::ErrorStats;
+
+namespace {
+
+struct Case {
+  double width_px;
+  DrawStyle style;
+  double noise;
+  double blur;
+};
+
+std::vector<dvm::testing::TrackedMouth> Tracked(const dvm::io::Track& track) {
+  std::vector<dvm::testing::TrackedMouth> out;
+  for (const auto& f : track.frames) out.push_back({f.ok, f.values[0], f.values[1], f.values[2], f.values[3]});
+  return out;
+}
+
+// With `dump`, prints every frame's truth and track and keeps the video and an overlay.
+ErrorStats RunDrawn(const fs::path& dir, const Case& c, unsigned seed, int frames, bool dump = false) {
+  const int width = std::max(160, static_cast<int>(2.4 * c.width_px) & ~1);
+  const int height = std::max(120, static_cast<int>(1.8 * c.width_px) & ~1);
+  const cv::Point2d centre(0.5 * width + 0.37, 0.5 * height - 0.21);
+  const auto truth = dvm::testing::MouthSequence(frames, c.width_px, centre, seed);
+  DrawOptions draw;
+  draw.style = c.style;
+  draw.noise_sigma = c.noise;
+  draw.blur_sigma_px = c.blur;
+  cv::RNG rng(seed * 7919u + 1u);
+  std::vector<cv::Mat> images;
+  for (const auto& m : truth) images.push_back(dvm::testing::DrawMouthFrame(m, draw, cv::Size(width, height), &rng));
+  const std::string video = (dir / "drawn.mp4").string();
+  dvm::testing::WriteVideo(video, images, 23);
+  dvm::tracking::TrackVideoOptions options;
+  options.input = video;
+  options.use_roi = true;
+  options.roi = {static_cast<int>(centre.x - 0.85 * c.width_px), static_cast<int>(centre.y - 0.6 * c.width_px),
+                 static_cast<int>(1.7 * c.width_px), static_cast<int>(1.2 * c.width_px)};
+  if (dump) options.overlay_path = (dir / "drawn_overlay.mp4").string();
+  const auto result = dvm::tracking::TrackVideo(options);
+  const auto tracked = Tracked(result.track);
+  if (dump) {
+    std::printf("frame  width(t/m)  opening(t/m)  upper(t/m)  lower(t/m)  ok\n");
+    for (size_t k = 0; k < truth.size() && k < tracked.size(); ++k) {
+      std::printf("%4zu  %6.2f %6.2f  %6.2f %6.2f  %6.2f %6.2f  %6.2f %6.2f  %d\n", k, truth[k].width_px,
+                  tracked[k].width_px, truth[k].opening_px, tracked[k].opening_px, truth[k].upper_px,
+                  tracked[k].upper_px, truth[k].lower_px, tracked[k].lower_px, tracked[k].ok ? 1 : 0);
+    }
+  }
+  return dvm::testing::CompareWithTruth(truth, tracked);
+}
+
+void Accuracy(const fs::path& dir, int frames, int seeds) {
+  std::printf("accuracy on drawn mouths (H.264 CRF 23, %d frames a run, %d seeds)\n", frames, seeds);
+  std::printf("%6s %-8s %5s %4s | %7s %7s %7s %7s %7s | %6s %5s\n", "width", "style", "noise", "blur",
+              "width", "opening", "upper", "lower", "p99op", "closed", "lost");
+  const std::vector<Case> cases = {
+      {40, DrawStyle::kSplines, 2, 0.6},  {40, DrawStyle::kEllipses, 2, 0.6},
+      {40, DrawStyle::kSplines, 5, 0.9},  {100, DrawStyle::kSplines, 2, 0.6},
+      {100, DrawStyle::kEllipses, 2, 0.6}, {100, DrawStyle::kSplines, 6, 1.0},
+      {100, DrawStyle::kEllipses, 6, 1.0}, {160, DrawStyle::kSplines, 6, 1.2},
+  };
+  for (const Case& c : cases) {
+    ErrorStats sum;
+    double worst_p99 = 0.0, worst_closed = 1.0;
+    for (int s = 0; s < seeds; ++s) {
+      const ErrorStats e = RunDrawn(dir, c, 11u + static_cast<unsigned>(s), frames);
+      sum.mae_width += e.mae_width / seeds;
+      sum.mae_opening += e.mae_opening / seeds;
+      sum.mae_upper += e.mae_upper / seeds;
+      sum.mae_lower += e.mae_lower / seeds;
+      sum.lost += e.lost;
+      worst_p99 = std::max(worst_p99, e.p99_opening);
+      worst_closed = std::min(worst_closed, e.closed_ok_fraction);
+    }
+    std::printf("%6.0f %-8s %5.1f %4.1f | %7.3f %7.3f %7.3f %7.3f %7.3f | %5.1f%% %5d\n", c.width_px,
+                c.style == DrawStyle::kSplines ? "splines" : "ellipses", c.noise, c.blur, sum.mae_width,
+                sum.mae_opening, sum.mae_upper, sum.mae_lower, worst_p99, 100.0 * worst_closed, sum.lost);
+    std::fflush(stdout);
+  }
+  std::printf("targets: >=100 px: width <= 1.0, opening <= 0.5, upper/lower <= 0.8, p99 opening <= 2, "
+              "no lost; 40 px: width <= 1.0, opening <= 0.5; closed ok >= 95 %%\n\n");
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// Peak resident set size of this process so far, MB.
+double PeakRssMb() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
+
+// `command` through the shell; its wall time in s (negative when it failed).
+double TimeCommand(const std::string& command) {
+  const auto start = std::chrono::steady_clock::now();
+  const int status = std::system(command.c_str());
+  const double seconds = Seconds(start);
+  return status == 0 ? seconds : -1.0;
+}
+
+// A GRID clip looped `times` times, re-encoded as MPEG-1 like the original (a plain
+// stream copy would damage a frame at every join).
+std::string Looped(const fs::path& dir, const fs::path& clip, int times) {
+  const std::string out = (dir / (clip.stem().string() + "_x" + std::to_string(times) + ".mpg")).string();
+  const std::string command = "ffmpeg -v error -y -stream_loop " + std::to_string(times - 1) + " -i '" +
+                              clip.string() + "' -an -c:v mpeg1video -q:v 2 -f mpeg '" + out + "'";
+  if (std::system(command.c_str()) != 0) return {};
+  return out;
+}
+
+void Speed(const fs::path& dir) {
+  const fs::path grid = fs::path(DVM_SHARED_MEDIA) / "grid";
+  if (!fs::exists(grid)) {
+    std::printf("speed: no GRID clips at %s\n\n", grid.c_str());
+    return;
+  }
+  std::vector<fs::path> clips;
+  for (const auto& entry : fs::directory_iterator(grid)) {
+    if (entry.path().extension() == ".mpg") clips.push_back(entry.path());
+  }
+  std::sort(clips.begin(), clips.end());
+  std::printf("speed on GRID 360x288 (each clip looped 10x and re-encoded as MPEG-1, one decoding "
+              "thread, best of 2 runs)\n");
+  std::printf("%-22s %7s | %10s %10s | %9s %9s %6s | %5s\n", "clip", "frames", "decode fps", "track fps",
+              "mean ms", "max ms", "ratio", "lost");
+  long all_frames = 0;
+  double all_decode = 0.0, all_track = 0.0;
+  for (const fs::path& original : clips) {
+    const std::string looped = Looped(dir, original, 10);
+    if (looped.empty()) continue;
+    const fs::path clip = looped;
+    double decode = 1e9, track = 1e9;
+    dvm::tracking::TrackVideoResult best;
+    for (int run = 0; run < 2; ++run) {
+      const double d = TimeCommand("ffmpeg -v quiet -threads 1 -i '" + clip.string() + "' -an -f null -");
+      if (d > 0) decode = std::min(decode, d);
+      dvm::tracking::TrackVideoOptions options;
+      options.input = clip.string();
+      options.track_path = (dir / "speed.csv").string();
+      options.keep_frames = false;
+      const auto start = std::chrono::steady_clock::now();
+      const auto result = dvm::tracking::TrackVideo(options);
+      const double t = Seconds(start);
+      if (t < track) {
+        track = t;
+        best = result;
+      }
+    }
+    std::printf("%-22s %7ld | %10.0f %10.0f | %9.3f %9.3f %6.2f | %5ld\n", clip.filename().c_str(), best.frames,
+                best.frames / decode, best.frames / track, best.mean_work_ms, best.max_work_ms, decode / track,
+                best.lost_frames);
+    all_frames += best.frames;
+    all_decode += decode;
+    all_track += track;
+    fs::remove(clip);
+  }
+  std::printf("all clips: decode %.0f fps, track end to end %.0f fps, ratio %.2f "
+              "(targets: >= 1000 fps and ratio >= 0.25)\n", all_frames / all_decode, all_frames / all_track,
+              all_decode / all_track);
+  std::printf("(both include start-up: ffmpeg's process, the tracker's face cascade and first search; "
+              "'mean ms' is the tracker's own work per frame, decoding excluded)\n\n");
+}
+
+void LiveAndMemory(const fs::path& dir) {
+  const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "grid" / "bbaf2n.mpg";
+  if (!fs::exists(clip)) {
+    std::printf("live/memory: no GRID clip at %s\n\n", clip.c_str());
+    return;
+  }
+  // Live: ffmpeg -re feeds a FIFO at 25 fps; the tracker reads it in live mode.
+  const fs::path fifo = dir / "live.y4m";
+  if (mkfifo(fifo.c_str(), 0600) == 0) {
+    const std::string feeder = "ffmpeg -v quiet -re -i '" + clip.string() + "' -an -f yuv4mpegpipe -y '" +
+                               fifo.string() + "' &";
+    if (std::system(feeder.c_str()) == 0) {
+      dvm::tracking::TrackVideoOptions options;
+      options.input = fifo.string();
+      options.source.live = true;
+      options.keep_frames = false;
+      const auto result = dvm::tracking::TrackVideo(options);
+      std::printf("live 25 fps stream (ffmpeg -re → FIFO, y4m): %ld frames tracked, %ld dropped, %ld lost; "
+                  "work per frame mean %.3f ms, max %.3f ms (target < 5 ms)\n",
+                  result.frames, result.source.frames_dropped, result.lost_frames, result.mean_work_ms,
+                  result.max_work_ms);
+    }
+  }
+  // Memory: peak RSS after a 3 s clip, then after the same clip looped 40× (2 min).
+  const std::string long_clip = Looped(dir, clip, 40);
+  auto track_once = [&](const std::string& input) {
+    dvm::tracking::TrackVideoOptions options;
+    options.input = input;
+    options.track_path = (dir / "memory.csv").string();
+    options.keep_frames = false;
+    return dvm::tracking::TrackVideo(options).frames;
+  };
+  const long short_frames = track_once(clip.string());
+  const double short_rss = PeakRssMb();
+  if (!long_clip.empty()) {
+    const long long_frames = track_once(long_clip);
+    const double long_rss = PeakRssMb();
+    std::printf("memory: peak RSS %.1f MB after %ld frames, %.1f MB after a further %ld frames (%.1f×); "
+                "grows by %.3f MB (target: flat)\n\n", short_rss, short_frames, long_rss, long_frames,
+                static_cast<double>(long_frames) / short_frames, long_rss - short_rss);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool accuracy = false, speed = false, live = false;
+  std::string dump_dir;
+  Case dump_case{};
+  int frames = 150, seeds = 3;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--accuracy") accuracy = true;
+    else if (a == "--speed") speed = true;
+    else if (a == "--live") live = true;
+    else if (a == "--frames" && i + 1 < argc) frames = std::atoi(argv[++i]);
+    else if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
+    else if (a == "--dump" && i + 5 < argc) {
+      dump_case.width_px = std::atof(argv[++i]);
+      dump_case.style = std::string(argv[++i]) == "ellipses" ? DrawStyle::kEllipses : DrawStyle::kSplines;
+      dump_case.noise = std::atof(argv[++i]);
+      dump_case.blur = std::atof(argv[++i]);
+      dump_dir = argv[++i];
+    }
+    else {
+      std::fprintf(stderr, "usage: bench_tracking [--accuracy] [--speed] [--live] [--frames N] [--seeds N]\n");
+      return 2;
+    }
+  }
+  if (!dump_dir.empty()) {
+    const ErrorStats e = RunDrawn(dump_dir, dump_case, 11u, frames, true);
+    std::printf("%s\n", e.Describe().c_str());
+    return 0;
+  }
+  if (!accuracy && !speed && !live) accuracy = speed = live = true;
+  char pattern[] = "/tmp/dvm_bench_tracking_XXXXXX";
+  const fs::path dir = mkdtemp(pattern);
+  if (speed) Speed(dir);
+  if (live) LiveAndMemory(dir);
+  if (accuracy) Accuracy(dir, frames, seeds);
+  fs::remove_all(dir);
+  return 0;
+}

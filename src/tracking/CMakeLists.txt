@@ -1,0 +1,17 @@
+# The lip tracker: face cascade, deformable lip template, colour model, track pipeline.
+# OpenCV stays inside this folder (core, imgproc, objdetect only).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc objdetect)
+add_library(dvm_tracking STATIC
+  lip_colour_model.cpp
+  lip_template.cpp
+  lip_tracker.cpp
+  mouth_finder.cpp
+  overlay.cpp
+  template_fitter.cpp
+  track_video.cpp
+)
+add_library(dvm::tracking ALIAS dvm_tracking)
+target_include_directories(dvm_tracking PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(dvm_tracking SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(dvm_tracking PUBLIC opencv_core opencv_imgproc opencv_objdetect dvm::io dvm::media)
+dvm_target_defaults(dvm_tracking)

@@ -1,0 +1,132 @@
+#include "tracking/lip_tracker.h"
+
+#include <cmath>
+#include <utility>
+#include <vector>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace dvm::tracking {
+namespace {
+
+// Fits from the blob's rough box: colours from the blob, then from each fit.
+constexpr int kStartRounds = 3;
+
+}  // namespace
+
+bool TrackerOptions::IsValid(std::string* why) const {
+  auto fail = [why](const char* reason) {
+    if (why != nullptr) *why = reason;
+    return false;
+  };
+  if (roi && (roi->width < 8 || roi->height < 6)) return fail("roi must be at least 8×6 px");
+  if (!(colour_adaptation >= 0.0 && colour_adaptation <= 1.0)) {
+    return fail("colour_adaptation must be in [0, 1]");
+  }
+  if (!(lost_confidence >= 0.0 && lost_confidence < 1.0)) return fail("lost_confidence must be in [0, 1)");
+  if (!(start_confidence >= 0.0 && start_confidence < 1.0)) return fail("start_confidence must be in [0, 1)");
+  if (lost_after_frames < 1) return fail("lost_after_frames must be >= 1");
+  if (search_interval_frames < 1) return fail("search_interval_frames must be >= 1");
+  return fit.IsValid(why);
+}
+
+LipTracker::LipTracker(TrackerOptions options)
+    : options_(std::move(options)), finder_(options_.cascade_path), fitter_(options_.fit) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw std::invalid_argument("tracker options: " + why);
+}
+
+bool LipTracker::Start(const cv::Mat& bgr) {
+  std::vector<MouthStart> candidates;
+  std::optional<cv::Rect> face;
+  cv::Rect region;
+  if (options_.roi) {
+    region = *options_.roi;
+  } else {
+    cv::Mat gray;
+    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+    face = finder_.FindFace(gray);
+    if (!face) return false;
+    region = MouthFinder::MouthRegion(*face, bgr.size());
+  }
+  if (std::optional<MouthStart> blob = MouthFinder::FindMouth(bgr, region)) {
+    candidates.push_back(std::move(*blob));
+  }
+  if (face) candidates.push_back(MouthFinder::GuessFromFace(bgr, *face));
+  // Each candidate in turn (the lip-coloured blob first, the face's proportions as the
+  // fallback): colours from its first guess, then fits that relearn colours from
+  // themselves; the first confident enough is taken. (Not the most confident: a dark gap
+  // between the lips contrasts with skin more than a pale lower lip does.)
+  FitResult best;
+  LipColourModel best_colours;
+  for (const MouthStart& start : candidates) {
+    LipColourModel colours;
+    if (!colours.Learn(start.samples, 1.0)) continue;
+    LipTemplate lips = start.lips;
+    FitResult fit;
+    for (int round = 0; round < kStartRounds; ++round) {
+      fit = fitter_.Fit(bgr, colours, lips, nullptr);
+      lips = fit.lips;
+      colours.Learn(TemplateFitter::SampleColours(bgr, lips), 1.0);
+    }
+    fit = fitter_.Fit(bgr, colours, lips, nullptr);
+    if (fit.confidence > best.confidence) {
+      best = fit;
+      best_colours = colours;
+    }
+    if (best.confidence >= options_.start_confidence) break;
+  }
+  if (best.confidence < options_.start_confidence) return false;
+  colours_ = best_colours;
+  last_ = best.lips;
+  reference_half_width_px_ = best.lips.half_width_px;
+  last_observation_ = {true, best.lips, best.measures, best.confidence};
+  return true;
+}
+
+MouthObservation LipTracker::Track(const cv::Mat& bgr) {
+  CV_Assert(bgr.type() == CV_8UC3);
+  if (!tracking_) {
+    if (searched_ && ++frames_since_search_ < options_.search_interval_frames) {
+      MouthObservation lost = last_observation_;
+      lost.ok = false;
+      return lost;
+    }
+    searched_ = true;
+    frames_since_search_ = 0;
+    tracking_ = Start(bgr);
+    poor_fits_ = 0;
+    if (!tracking_) {
+      MouthObservation lost = last_observation_;
+      lost.ok = false;
+      lost.confidence = 0.0;
+      return lost;
+    }
+    return last_observation_;
+  }
+  const FitResult fit = fitter_.Fit(bgr, colours_, last_, &last_);
+  const double scale = fit.lips.half_width_px / reference_half_width_px_;
+  const bool plausible = scale > 0.5 && scale < 2.0 && std::isfinite(fit.lips.centre_x_px);
+  if (!plausible || fit.confidence < options_.lost_confidence) {
+    ++poor_fits_;
+  } else {
+    poor_fits_ = 0;
+  }
+  MouthObservation seen{true, fit.lips, fit.measures, fit.confidence};
+  if (poor_fits_ >= options_.lost_after_frames || !plausible) {
+    tracking_ = false;
+    frames_since_search_ = options_.search_interval_frames;  // search again on the next frame
+    seen.ok = false;
+    last_observation_ = seen;
+    return seen;
+  }
+  last_ = fit.lips;
+  if (fit.confidence >= options_.adapt_confidence) {
+    colours_.Learn(TemplateFitter::SampleColours(bgr, fit.lips), options_.colour_adaptation);
+  }
+  last_observation_ = seen;
+  return seen;
+}
+
+}  // namespace dvm::tracking

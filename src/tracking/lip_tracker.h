@@ -1,0 +1,69 @@
+#pragma once
+// Frame-by-frame lip tracking: finds the mouth (face cascade, or a given region), fits the
+// lip template to every frame starting from the last one, learns the colour model from
+// the first fit and adapts it slowly, and declares the track lost when the fit stops
+// looking like lips (then searches again).
+//
+//   LipTracker tracker(TrackerOptions{});
+//   for each BGR frame:  MouthObservation seen = tracker.Track(frame);
+//                        if (seen.ok) … seen.measures.opening_px …
+
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "tracking/lip_colour_model.h"
+#include "tracking/lip_template.h"
+#include "tracking/mouth_finder.h"
+#include "tracking/template_fitter.h"
+
+namespace dvm::tracking {
+
+struct TrackerOptions {
+  std::optional<cv::Rect> roi;  // search the mouth here instead of below a detected face
+  std::string cascade_path = DefaultFaceCascadePath();
+  FitOptions fit;
+  double colour_adaptation = 0.03;  // share of a frame's colours blended into the model
+  double adapt_confidence = 0.6;    // only frames at least this confident teach colours
+  double start_confidence = 0.2;    // a first fit needs this to start tracking
+  double lost_confidence = 0.12;    // fits below this count towards losing the mouth
+  int lost_after_frames = 8;        // consecutive poor fits that make the track lost
+  int search_interval_frames = 5;   // frames between searches while lost
+
+  bool IsValid(std::string* why) const;
+};
+
+struct MouthObservation {
+  bool ok = false;          // false: lost (values are the last fit, not to be trusted)
+  LipTemplate lips;
+  MouthMeasures measures;
+  double confidence = 0.0;  // 0..1
+};
+
+class LipTracker {
+ public:
+  explicit LipTracker(TrackerOptions options);
+
+  // Tracks the next frame (CV_8UC3 BGR, frames in order).
+  MouthObservation Track(const cv::Mat& bgr);
+
+  const LipColourModel& colours() const { return colours_; }
+
+ private:
+  bool Start(const cv::Mat& bgr);
+
+  TrackerOptions options_;
+  MouthFinder finder_;
+  TemplateFitter fitter_;
+  LipColourModel colours_;
+  bool tracking_ = false;
+  LipTemplate last_;
+  double reference_half_width_px_ = 0.0;
+  int poor_fits_ = 0;
+  int frames_since_search_ = 0;
+  bool searched_ = false;
+  MouthObservation last_observation_;
+};
+
+}  // namespace dvm::tracking

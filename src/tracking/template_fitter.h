@@ -1,0 +1,66 @@
+#pragma once
+// Fits the lip template to one frame by maximising its energy.
+//
+// The frame is resampled into a patch aligned with the template's corner line (bilinear,
+// one patch pixel per image pixel up to mouths 120 px wide). In the patch every column
+// crosses the contours once, so the region terms are column integrals read from prefix
+// sums of the colour scores (LipColourModel), with the scores interpolated linearly
+// between pixel centres so the energy is smooth at sub-pixel scale:
+//
+//   E = Σ_columns [ ∫ s dv  from outer upper to outer lower     (lip-coloured lips)
+//                 + ∫ t dv  from inner upper to inner lower     (dark or teeth inside)
+//                 + λ_edge (∂s/∂v at the outer contours, ∂t/∂v at the inner, signed) ]
+//       − λ_prior Σ_k ((p_k − p_k,previous) / σ_k)²               (temporal prior)
+//
+// Since s is +1 on lips and −1 on skin, each outer boundary settles where s crosses 0, the
+// sub-pixel edge; the interior term vanishes with the opening, so a closed mouth fits an
+// opening of exactly 0. The outer and inner parts are searched in turn (coordinate search
+// with parabolic steps), the patch is recentred when the fit moved, and the four midpoint
+// heights are finally re-measured from the central columns alone, so that a mouth whose
+// curves differ from the template family still reads right at its middle. A small opening
+// (< 3 px) is read from the interior's dark "mass" across the gap, which blur and
+// compression preserve, with a closure threshold below which the lips count as closed.
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "tracking/lip_colour_model.h"
+#include "tracking/lip_template.h"
+
+namespace dvm::tracking {
+
+struct FitOptions {
+  double edge_weight = 0.3;   // λ_edge, per column, relative to the region terms
+  double prior_weight = 1.0;  // λ_prior; 0 switches the temporal prior off
+  int max_passes = 3;         // patch recentrings per frame
+  // Openings whose dark mass is below this read as closed lips (px).
+  double closure_threshold_px = 0.6;
+
+  bool IsValid(std::string* why) const;
+};
+
+struct FitResult {
+  LipTemplate lips;
+  MouthMeasures measures;
+  double confidence = 0.0;  // 0..1: how clearly lips sit inside and skin outside the contours
+  int energy_evaluations = 0;
+};
+
+class TemplateFitter {
+ public:
+  explicit TemplateFitter(FitOptions options = {});
+
+  // Fits from `start`; `previous` (may be null) anchors the temporal prior.
+  FitResult Fit(const cv::Mat& bgr, const LipColourModel& colours, const LipTemplate& start,
+                const LipTemplate* previous) const;
+
+  // Lip, skin and interior pixels of `bgr` as the template divides them (boundaries
+  // eroded), for LipColourModel::Learn.
+  static ColourSamples SampleColours(const cv::Mat& bgr, const LipTemplate& lips);
+
+ private:
+  FitOptions options_;
+};
+
+}  // namespace dvm::tracking

@@ -1,0 +1,179 @@
+#include "tracking/track_video.h"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+
+#include "io/atomic_file.h"
+#include "media/video_writer.h"
+#include "tracking/lip_tracker.h"
+#include "tracking/overlay.h"
+
+namespace dvm::tracking {
+namespace {
+
+// Rows are formatted (by io::FormatTrack, the one track formatter) and written in chunks,
+// so a long input never holds its whole track in memory.
+constexpr size_t kChunkFrames = 256;
+
+class TrackCsvStream {
+ public:
+  explicit TrackCsvStream(const std::string& path) : chunk_(EmptyTrack()) {
+    if (!path.empty()) file_.emplace(path);
+  }
+
+  void Add(const io::TrackFrame& frame) {
+    if (!file_) return;
+    chunk_.frames.push_back(frame);
+    if (chunk_.frames.size() >= kChunkFrames) Flush();
+  }
+
+  void Commit() {
+    if (!file_) return;
+    Flush();
+    if (!header_written_) file_->stream() << io::FormatTrack(chunk_);
+    file_->Commit();
+  }
+
+ private:
+  void Flush() {
+    if (chunk_.frames.empty()) return;
+    std::string text = io::FormatTrack(chunk_);
+    if (header_written_) text.erase(0, text.find('\n') + 1);
+    header_written_ = true;
+    file_->stream() << text;
+    chunk_.frames.clear();
+  }
+
+  std::optional<io::AtomicFile> file_;
+  io::Track chunk_;
+  bool header_written_ = false;
+};
+
+class OverlayStream {
+ public:
+  OverlayStream(const std::string& path, int crf, double fps) : path_(path), crf_(crf), fps_(fps) {}
+
+  void Add(const media::VideoFrame& frame, const MouthObservation& seen) {
+    if (path_.empty()) return;
+    if (!writer_) Open(frame);
+    // H.264 4:2:0 wants even sizes: an odd last row or column is dropped.
+    canvas_.width = frame.width & ~1;
+    canvas_.height = frame.height & ~1;
+    canvas_.format = media::PixelFormat::kBgr24;
+    canvas_.pixels.resize(static_cast<size_t>(canvas_.width) * canvas_.height * 3);
+    const cv::Mat source(frame.height, frame.width, CV_8UC3, const_cast<uint8_t*>(frame.pixels.data()));
+    cv::Mat canvas(canvas_.height, canvas_.width, CV_8UC3, canvas_.pixels.data());
+    source(cv::Rect(0, 0, canvas_.width, canvas_.height)).copyTo(canvas);
+    DrawTemplate(seen.lips, seen.ok, &canvas);
+    writer_->Write(canvas_);
+  }
+
+  void Commit() {
+    if (!writer_) return;
+    writer_->Finish();
+    file_->Commit();
+  }
+
+ private:
+  void Open(const media::VideoFrame& frame) {
+    media::VideoWriterOptions options;
+    options.width = frame.width & ~1;
+    options.height = frame.height & ~1;
+    options.frame_rate = media::FrameRateFromFps(fps_ > 0.0 ? fps_ : 25.0);
+    options.crf = crf_;
+    file_.emplace(path_);
+    writer_ = std::make_unique<media::VideoWriter>(file_->stream(), options, nullptr, path_);
+  }
+
+  std::string path_;
+  int crf_;
+  double fps_;
+  std::optional<io::AtomicFile> file_;
+  std::unique_ptr<media::VideoWriter> writer_;
+  media::VideoFrame canvas_;
+};
+
+}  // namespace
+
+io::Track EmptyTrack() {
+  io::Track track;
+  track.parameters = {"width", "opening", "upper", "lower"};
+  track.extra_columns = {"centre_x_px", "centre_y_px", "angle_rad"};
+  return track;
+}
+
+bool TrackVideoOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& reason) {
+    if (why != nullptr) *why = reason;
+    return false;
+  };
+  if (input.empty()) return fail("no input given");
+  if (use_roi && (roi.width < 8 || roi.height < 6 || roi.x < 0 || roi.y < 0)) {
+    return fail("roi must lie in the frame and be at least 8×6 px");
+  }
+  if (overlay_crf < 0 || overlay_crf > 51) return fail("overlay crf must be in 0..51");
+  return source.IsValid(why);
+}
+
+TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("track options: " + why);
+  const auto started = std::chrono::steady_clock::now();
+  media::FrameSourceOptions source_options = options.source;
+  source_options.format = media::PixelFormat::kBgr24;
+  std::unique_ptr<media::FrameSource> source = media::OpenFrameSource(options.input, source_options);
+
+  TrackerOptions tracker_options;
+  if (options.use_roi) {
+    tracker_options.roi = cv::Rect(options.roi.x, options.roi.y, options.roi.width, options.roi.height);
+  }
+  LipTracker tracker(tracker_options);
+  TrackCsvStream csv(options.track_path);
+  OverlayStream overlay(options.overlay_path, options.overlay_crf, source->nominal_fps());
+
+  TrackVideoResult result;
+  result.track = EmptyTrack();
+  double work_ms = 0.0;
+  media::VideoFrame frame;
+  while (source->Next(&frame)) {
+    const auto work_start = std::chrono::steady_clock::now();
+    const cv::Mat image(frame.height, frame.width, CV_8UC3, frame.pixels.data());
+    const MouthObservation seen = tracker.Track(image);
+    io::TrackFrame row;
+    row.frame = frame.frame_index;
+    row.time_ms = frame.pts_ms;
+    row.values = {seen.measures.width_px, seen.measures.opening_px, seen.measures.upper_px,
+                  seen.measures.lower_px};
+    row.extra = {seen.lips.centre_x_px, seen.lips.centre_y_px, seen.lips.angle_rad};
+    row.confidence = seen.confidence;
+    row.ok = seen.ok;
+    csv.Add(row);
+    const double frame_work_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - work_start).count();
+    work_ms += frame_work_ms;
+    result.max_work_ms = std::max(result.max_work_ms, frame_work_ms);
+    overlay.Add(frame, seen);
+    if (options.keep_frames) result.track.frames.push_back(row);
+    ++result.frames;
+    if (!seen.ok) ++result.lost_frames;
+    if (options.progress && result.frames % 25 == 0) {
+      options.progress({result.frames, frame.pts_ms, result.lost_frames});
+    }
+  }
+  result.source = source->report();
+  if (result.frames == 0) {
+    throw std::runtime_error("'" + source->name() + "': no video frame could be decoded");
+  }
+  csv.Commit();
+  overlay.Commit();
+  result.mean_work_ms = work_ms / static_cast<double>(result.frames);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace dvm::tracking

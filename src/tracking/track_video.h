@@ -1,0 +1,69 @@
+#pragma once
+// The whole `dvm track` pipeline as one library call: frames from a FrameSource (file,
+// pipe, FIFO or V4L2 camera), the lip tracker on every frame, the track CSV (SPEC §3)
+// streamed to disk as it grows (so memory stays flat however long the input) and
+// committed atomically at the end, and optionally an MP4 with the fitted template drawn
+// on every frame.
+//
+//   dvm::tracking::TrackVideoOptions options;
+//   options.input = "talk.mp4";
+//   options.track_path = "talk.track.csv";
+//   options.overlay_path = "talk.overlay.mp4";        // optional
+//   dvm::tracking::TrackVideoResult result = dvm::tracking::TrackVideo(options);
+//
+// CSV columns: frame, time_ms (the frame's timestamp, see media/video_reader.h), width,
+// opening, upper, lower (px, SPEC §1), centre_x_px, centre_y_px (the corner line's
+// midpoint, image pixels with pixel centres at integer coordinates), angle_rad (corner line,
+// clockwise on screen), confidence, status (ok / lost).
+
+#include <functional>
+#include <string>
+
+#include "io/curve_csv.h"
+#include "media/video_reader.h"
+
+namespace dvm::tracking {
+
+struct MouthRegionPx {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+
+struct TrackProgress {
+  long frames = 0;
+  double time_ms = 0.0;
+  long lost_frames = 0;
+};
+
+struct TrackVideoOptions {
+  std::string input;          // path, "-" (stdin), a FIFO, or "v4l2:/dev/video0"
+  std::string track_path;     // CSV to write; empty: only return the track
+  std::string overlay_path;   // MP4 with the template drawn; empty: none
+  bool use_roi = false;       // search the mouth in `roi` instead of below a detected face
+  MouthRegionPx roi;
+  media::FrameSourceOptions source;  // live mode, capture size and fps, threads
+  bool keep_frames = true;    // result.track.frames holds every frame (off for long runs)
+  int overlay_crf = 20;
+  std::function<void(const TrackProgress&)> progress;  // called every 25 frames
+
+  bool IsValid(std::string* why) const;
+};
+
+struct TrackVideoResult {
+  io::Track track;  // parameters and extra columns always; frames when keep_frames
+  long frames = 0;
+  long lost_frames = 0;
+  media::FrameSourceReport source;  // damaged and dropped frames, messages
+  double seconds = 0.0;             // wall time of the whole run
+  // Tracking work per frame (fit, colour update, CSV row; not decoding), ms.
+  double mean_work_ms = 0.0;
+  double max_work_ms = 0.0;
+};
+
+// Throws std::invalid_argument for bad options or a non-video input, std::runtime_error
+// for I/O failures; nothing is left under track_path or overlay_path on failure.
+TrackVideoResult TrackVideo(const TrackVideoOptions& options);
+
+// The header of every track dvm writes: parameters and extra columns, no frames.
+io::Track EmptyTrack();
+
+}  // namespace dvm::tracking

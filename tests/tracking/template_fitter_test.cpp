@@ -1,0 +1,130 @@
+#include "tracking/template_fitter.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tracking/drawn_mouth.h"
+#include "tracking/mouth_finder.h"
+
+namespace dvm::tracking {
+namespace {
+
+using testing::DrawMouthFrame;
+using testing::DrawnMouth;
+using testing::DrawOptions;
+using testing::DrawStyle;
+
+DrawnMouth Mouth(double width, double opening) {
+  DrawnMouth m;
+  m.centre_x_px = 0.5 * 2.4 * width + 0.37;
+  m.centre_y_px = 0.5 * 1.8 * width - 0.21;
+  m.angle_rad = 0.03;
+  m.width_px = width;
+  m.opening_px = opening;
+  m.upper_px = 0.09 * width + 0.35 * opening;
+  m.lower_px = 0.12 * width + 0.65 * opening;
+  m.inner_upper_px = 0.35 * opening;
+  m.inner_width_px = 0.78 * width;
+  return m;
+}
+
+// Starts as the tracker does on a first frame: the pseudo-hue blob in a region around the
+// mouth, colours from the blob, then fits that relearn colours from the fit.
+FitResult FitFromScratch(const cv::Mat& frame, const DrawnMouth& m) {
+  const cv::Rect region(static_cast<int>(m.centre_x_px - 0.85 * m.width_px),
+                        static_cast<int>(m.centre_y_px - 0.6 * m.width_px),
+                        static_cast<int>(1.7 * m.width_px), static_cast<int>(1.2 * m.width_px));
+  const auto start = MouthFinder::FindMouth(frame, region);
+  EXPECT_TRUE(start.has_value());
+  if (!start) return {};
+  LipColourModel colours;
+  EXPECT_TRUE(colours.Learn(start->samples, 1.0));
+  TemplateFitter fitter;
+  LipTemplate lips = start->lips;
+  FitResult fit;
+  for (int round = 0; round < 4; ++round) {
+    fit = fitter.Fit(frame, colours, lips, round > 0 ? &lips : nullptr);
+    lips = fit.lips;
+    colours.Learn(TemplateFitter::SampleColours(frame, lips), 1.0);
+  }
+  return fitter.Fit(frame, colours, lips, &lips);
+}
+
+struct Case {
+  DrawStyle style;
+  double width, opening;
+};
+
+class DrawnMouthFit : public ::testing::TestWithParam<Case> {};
+
+TEST_P(DrawnMouthFit, MeasuresTheDrawnGeometryToSubPixel) {
+  const Case c = GetParam();
+  const DrawnMouth m = Mouth(c.width, c.opening);
+  DrawOptions options;
+  options.style = c.style;
+  options.noise_sigma = 2.0;
+  options.blur_sigma_px = 0.6;
+  cv::RNG rng(5);
+  const cv::Mat frame = DrawMouthFrame(m, options, cv::Size(static_cast<int>(2.4 * c.width), static_cast<int>(1.8 * c.width)), &rng);
+  const FitResult fit = FitFromScratch(frame, m);
+  EXPECT_NEAR(fit.measures.width_px, m.width_px, 1.0);
+  EXPECT_NEAR(fit.measures.opening_px, m.opening_px, 0.5);
+  EXPECT_NEAR(fit.measures.upper_px, m.upper_px, 0.5);
+  EXPECT_NEAR(fit.measures.lower_px, m.lower_px, 0.5);
+  EXPECT_NEAR(fit.lips.centre_x_px, m.centre_x_px, 1.0);
+  EXPECT_NEAR(fit.lips.centre_y_px, m.centre_y_px, 0.6);
+  EXPECT_NEAR(fit.lips.angle_rad, m.angle_rad, 0.02);
+  EXPECT_GT(fit.confidence, 0.7);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, DrawnMouthFit,
+    ::testing::Values(Case{DrawStyle::kSplines, 100, 0}, Case{DrawStyle::kSplines, 100, 12},
+                      Case{DrawStyle::kSplines, 100, 30}, Case{DrawStyle::kEllipses, 100, 0},
+                      Case{DrawStyle::kEllipses, 100, 16}, Case{DrawStyle::kSplines, 40, 0},
+                      Case{DrawStyle::kSplines, 40, 6}, Case{DrawStyle::kEllipses, 40, 8}));
+
+TEST(TemplateFitter, ClosedLipsWithADarkSeamFitZeroOpening) {
+  const DrawnMouth m = Mouth(80, 0.0);
+  DrawOptions options;  // splines draw a darker seam where closed lips meet
+  options.noise_sigma = 3.0;
+  cv::RNG rng(9);
+  const cv::Mat frame = DrawMouthFrame(m, options, cv::Size(192, 144), &rng);
+  const FitResult fit = FitFromScratch(frame, m);
+  EXPECT_EQ(fit.measures.opening_px, 0.0);
+}
+
+TEST(TemplateFitter, SkinWithoutLipsGivesLowConfidence) {
+  const DrawnMouth m = Mouth(80, 10.0);
+  DrawOptions options;
+  cv::RNG rng(3);
+  const cv::Mat frame = DrawMouthFrame(m, options, cv::Size(192, 144), &rng);
+  const FitResult fit = FitFromScratch(frame, m);
+  ASSERT_GT(fit.confidence, 0.7);
+  // The same template and colours on a frame where the mouth moved away.
+  DrawnMouth moved = m;
+  moved.centre_y_px += 45.0;
+  const cv::Mat empty = DrawMouthFrame(moved, options, cv::Size(192, 200), &rng);
+  LipColourModel colours;
+  colours.Learn(TemplateFitter::SampleColours(frame, fit.lips), 1.0);
+  FitOptions no_passes;
+  no_passes.max_passes = 1;
+  LipTemplate high = fit.lips;
+  high.centre_y_px -= 40.0;
+  const FitResult lost = TemplateFitter(no_passes).Fit(empty, colours, high, &high);
+  EXPECT_LT(lost.confidence, 0.3);
+}
+
+TEST(TemplateFitter, OptionsSayWhatIsWrong) {
+  FitOptions options;
+  std::string why;
+  EXPECT_TRUE(options.IsValid(&why));
+  options.max_passes = 0;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("max_passes"), std::string::npos);
+  EXPECT_THROW(TemplateFitter{options}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dvm::tracking

@@ -1,0 +1,188 @@
+#include "tracking/track_video.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "io/curve_csv.h"
+#include "tracking/drawn_mouth.h"
+#include "tracking/video_fixtures.h"
+
+namespace dvm::tracking {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::DrawnMouth;
+using testing::DrawOptions;
+using testing::DrawStyle;
+using testing::ScratchDir;
+
+struct Rendered {
+  std::vector<DrawnMouth> truth;
+  std::vector<cv::Mat> frames;
+  MouthRegionPx roi;
+};
+
+Rendered Render(double width_px, DrawStyle style, double noise, double blur, int frames, unsigned seed) {
+  Rendered r;
+  const int w = std::max(160, static_cast<int>(2.4 * width_px) & ~1);
+  const int h = std::max(120, static_cast<int>(1.8 * width_px) & ~1);
+  const cv::Point2d centre(0.5 * w + 0.37, 0.5 * h - 0.21);
+  r.truth = testing::MouthSequence(frames, width_px, centre, seed);
+  DrawOptions options;
+  options.style = style;
+  options.noise_sigma = noise;
+  options.blur_sigma_px = blur;
+  cv::RNG rng(seed);
+  for (const DrawnMouth& m : r.truth) r.frames.push_back(testing::DrawMouthFrame(m, options, cv::Size(w, h), &rng));
+  r.roi = {static_cast<int>(centre.x - 0.85 * width_px), static_cast<int>(centre.y - 0.6 * width_px),
+           static_cast<int>(1.7 * width_px), static_cast<int>(1.2 * width_px)};
+  return r;
+}
+
+std::vector<testing::TrackedMouth> Tracked(const io::Track& track) {
+  std::vector<testing::TrackedMouth> out;
+  for (const io::TrackFrame& f : track.frames) out.push_back({f.ok, f.values[0], f.values[1], f.values[2], f.values[3]});
+  return out;
+}
+
+testing::ErrorStats TrackRendered(const Rendered& r, const fs::path& dir) {
+  const std::string video = (dir / "mouth.mp4").string();
+  testing::WriteVideo(video, r.frames, 23);
+  TrackVideoOptions options;
+  options.input = video;
+  options.use_roi = true;
+  options.roi = r.roi;
+  const TrackVideoResult result = TrackVideo(options);
+  EXPECT_EQ(result.frames, static_cast<long>(r.frames.size()));
+  return testing::CompareWithTruth(r.truth, Tracked(result.track));
+}
+
+TEST(TrackVideo, LargeNoisyCompressedMouthsMeetTheAccuracyTargets) {
+  ScratchDir dir;
+  for (DrawStyle style : {DrawStyle::kSplines, DrawStyle::kEllipses}) {
+    const testing::ErrorStats e = TrackRendered(Render(110, style, 4.0, 0.8, 44, 21), dir.path());
+    SCOPED_TRACE(e.Describe());
+    EXPECT_EQ(e.lost, 0);
+    EXPECT_LE(e.mae_opening, 0.5);
+    EXPECT_LE(e.mae_width, 1.0);
+    EXPECT_LE(e.mae_upper, 0.8);
+    EXPECT_LE(e.mae_lower, 0.8);
+    EXPECT_LE(e.p99_opening, 2.0);
+    EXPECT_GT(e.closed_frames, 10);
+    EXPECT_GE(e.closed_ok_fraction, 0.95);
+  }
+}
+
+TEST(TrackVideo, FortyPixelMouthsMeetTheAccuracyTargets) {
+  ScratchDir dir;
+  for (DrawStyle style : {DrawStyle::kSplines, DrawStyle::kEllipses}) {
+    const testing::ErrorStats e = TrackRendered(Render(40, style, 2.0, 0.6, 70, 33), dir.path());
+    SCOPED_TRACE(e.Describe());
+    EXPECT_EQ(e.lost, 0);
+    EXPECT_LE(e.mae_opening, 0.5);
+    EXPECT_LE(e.mae_width, 1.0);
+    EXPECT_GE(e.closed_ok_fraction, 0.95);
+  }
+}
+
+TEST(TrackVideo, WritesTheTrackCsvAndAnOverlayVideo) {
+  ScratchDir dir;
+  const Rendered r = Render(60, DrawStyle::kSplines, 2.0, 0.6, 20, 4);
+  const std::string video = (dir.path() / "in.mp4").string();
+  testing::WriteVideo(video, r.frames, 23);
+  TrackVideoOptions options;
+  options.input = video;
+  options.track_path = (dir.path() / "track.csv").string();
+  options.overlay_path = (dir.path() / "overlay.mp4").string();
+  options.use_roi = true;
+  options.roi = r.roi;
+  options.keep_frames = false;
+  const TrackVideoResult result = TrackVideo(options);
+  EXPECT_TRUE(result.track.frames.empty());
+  const io::Track track = io::ReadTrack(options.track_path);
+  ASSERT_EQ(track.frames.size(), 20u);
+  EXPECT_EQ(track.parameters, (std::vector<std::string>{"width", "opening", "upper", "lower"}));
+  EXPECT_EQ(track.extra_columns, (std::vector<std::string>{"centre_x_px", "centre_y_px", "angle_rad"}));
+  for (size_t k = 0; k < track.frames.size(); ++k) {
+    EXPECT_EQ(track.frames[k].frame, static_cast<long>(k));
+    EXPECT_NEAR(track.frames[k].time_ms, 40.0 * k, 1e-6);
+    EXPECT_TRUE(track.frames[k].ok);
+    EXPECT_NEAR(track.frames[k].values[0], r.truth[k].width_px, 1.5);
+    EXPECT_NEAR(track.frames[k].extra[0], r.truth[k].centre_x_px, 1.5);
+  }
+  auto overlay = media::OpenFrameSource(options.overlay_path, {});
+  media::VideoFrame frame;
+  int frames = 0;
+  while (overlay->Next(&frame)) ++frames;
+  EXPECT_EQ(frames, 20);
+}
+
+TEST(TrackVideo, NonVideoInputFailsAndLeavesNoOutput) {
+  ScratchDir dir;
+  const fs::path text = dir.path() / "words.txt";
+  std::ofstream(text) << "no frames here\n";
+  TrackVideoOptions options;
+  options.input = text.string();
+  options.track_path = (dir.path() / "track.csv").string();
+  EXPECT_ANY_THROW(TrackVideo(options));
+  EXPECT_FALSE(fs::exists(options.track_path));
+}
+
+TEST(TrackVideo, CommandTracksAY4mStreamOnStandardInput) {
+  ScratchDir dir;
+  const Rendered r = Render(50, DrawStyle::kEllipses, 2.0, 0.6, 12, 8);
+  const fs::path y4m = dir.path() / "in.y4m";
+  std::ofstream(y4m, std::ios::binary) << testing::Y4mFromFrames(r.frames);
+  const fs::path csv = dir.path() / "track.csv";
+  const std::string roi = std::to_string(r.roi.x) + "," + std::to_string(r.roi.y) + "," +
+                          std::to_string(r.roi.width) + "," + std::to_string(r.roi.height);
+  const std::string command = std::string(DVM_BIN_DIR) + "/dvm track - -o " + csv.string() + " --roi " + roi +
+                              " < " + y4m.string() + " 2>/dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const io::Track track = io::ReadTrack(csv.string());
+  ASSERT_EQ(track.frames.size(), 12u);
+  for (size_t k = 0; k < track.frames.size(); ++k) {
+    EXPECT_TRUE(track.frames[k].ok);
+    EXPECT_NEAR(track.frames[k].values[1], r.truth[k].opening_px, 1.0);
+  }
+  const std::string bad = std::string(DVM_BIN_DIR) + "/dvm track - -o " + csv.string() +
+                          " --roi 1,2,3 < /dev/null 2>/dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);  // usage error
+}
+
+TEST(TrackVideo, NeverLosesTheMouthOnGrid) {
+  const fs::path grid = fs::path(DVM_SHARED_MEDIA) / "grid";
+  if (!fs::exists(grid)) GTEST_SKIP() << "no shared media at " << grid;
+  int clips = 0;
+  for (const auto& entry : fs::directory_iterator(grid)) {
+    if (entry.path().extension() != ".mpg") continue;
+    TrackVideoOptions options;
+    options.input = entry.path().string();
+    const TrackVideoResult result = TrackVideo(options);
+    SCOPED_TRACE(entry.path().filename().string());
+    EXPECT_EQ(result.frames, 75);
+    EXPECT_EQ(result.lost_frames, 0);
+    double widest = 0.0, narrowest = 1e9, most_open = 0.0, least_open = 1e9;
+    for (const io::TrackFrame& f : result.track.frames) {
+      widest = std::max(widest, f.values[0]);
+      narrowest = std::min(narrowest, f.values[0]);
+      most_open = std::max(most_open, f.values[1]);
+      least_open = std::min(least_open, f.values[1]);
+    }
+    EXPECT_GT(narrowest, 22.0);  // GRID mouths are about 40 px wide
+    EXPECT_LT(widest, 65.0);
+    EXPECT_GT(most_open, 4.0);   // every sentence opens the mouth …
+    EXPECT_LT(least_open, 2.0);  // … and closes it at least once (silence, b/p/m)
+    ++clips;
+  }
+  EXPECT_EQ(clips, 11);
+}
+
+}  // namespace
+}  // namespace dvm::tracking

@@ -1,0 +1,253 @@
+#include "media/video_reader.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/atomic_file.h"
+#include "media/video_writer.h"
+#include "tracking/video_fixtures.h"
+
+namespace dvm::media {
+namespace {
+
+namespace fs = std::filesystem;
+using dvm::testing::ScratchDir;
+using dvm::testing::Y4mStream;
+
+// Frames whose gray level encodes their index: 20 + 10 k.
+std::string WriteLevels(const fs::path& path, int frames) {
+  VideoWriterOptions options;
+  options.width = 64;
+  options.height = 48;
+  options.crf = 10;
+  io::AtomicFile file(path.string());
+  VideoWriter writer(file.stream(), options, nullptr, path.string());
+  VideoFrame frame;
+  frame.width = 64;
+  frame.height = 48;
+  frame.format = PixelFormat::kGray8;
+  for (int k = 0; k < frames; ++k) {
+    frame.pixels.assign(64 * 48, static_cast<uint8_t>(20 + 10 * k));
+    writer.Write(frame);
+  }
+  writer.Finish();
+  file.Commit();
+  return path.string();
+}
+
+double Mean(const VideoFrame& frame) {
+  double sum = 0.0;
+  for (uint8_t p : frame.pixels) sum += p;
+  return sum / static_cast<double>(frame.pixels.size());
+}
+
+TEST(VideoReader, FileFramesCarryStreamTimestampsAndIndices) {
+  ScratchDir dir;
+  const std::string path = WriteLevels(dir.path() / "levels.mp4", 12);
+  FrameSourceOptions options;
+  options.format = PixelFormat::kGray8;
+  auto source = OpenFrameSource(path, options);
+  EXPECT_NEAR(source->nominal_fps(), 25.0, 1e-6);
+  EXPECT_NEAR(source->stream_start_ms(), 0.0, 1e-6);
+  VideoFrame frame;
+  int count = 0;
+  while (source->Next(&frame)) {
+    EXPECT_EQ(frame.width, 64);
+    EXPECT_EQ(frame.height, 48);
+    EXPECT_EQ(frame.frame_index, count);
+    EXPECT_NEAR(frame.pts_ms, 40.0 * count, 1e-6);
+    EXPECT_NEAR(Mean(frame), 20.0 + 10.0 * count, 2.0);
+    ++count;
+  }
+  EXPECT_EQ(count, 12);
+  EXPECT_EQ(source->report().frames_delivered, 12);
+  EXPECT_EQ(source->report().frames_damaged, 0);
+}
+
+TEST(VideoReader, BgrFramesArePackedRowsOfThreeBytes) {
+  ScratchDir dir;
+  const std::string path = WriteLevels(dir.path() / "levels.mp4", 3);
+  auto source = OpenFrameSource(path, FrameSourceOptions{});
+  VideoFrame frame;
+  ASSERT_TRUE(source->Next(&frame));
+  ASSERT_EQ(frame.pixels.size(), 64u * 48u * 3u);
+  EXPECT_EQ(frame.format, PixelFormat::kBgr24);
+  EXPECT_NEAR(Mean(frame), 20.0, 2.5);
+}
+
+TEST(VideoReader, MissingFileNamesIt) {
+  try {
+    OpenFrameSource("/nonexistent/clip.mp4", FrameSourceOptions{});
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/clip.mp4"), std::string::npos) << e.what();
+  }
+}
+
+TEST(VideoReader, AudioOnlyFileIsNotAVideo) {
+  ScratchDir dir;
+  const fs::path wav = dir.path() / "tone.wav";
+  {
+    // 0.1 s of 16-bit mono silence at 8 kHz.
+    const uint32_t samples = 800, data = samples * 2;
+    std::ofstream out(wav, std::ios::binary);
+    auto u32 = [&](uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+    auto u16 = [&](uint16_t v) { out.write(reinterpret_cast<const char*>(&v), 2); };
+    out << "RIFF";
+    u32(36 + data);
+    out << "WAVEfmt ";
+    u32(16);
+    u16(1);
+    u16(1);
+    u32(8000);
+    u32(16000);
+    u16(2);
+    u16(16);
+    out << "data";
+    u32(data);
+    std::vector<char> zeros(data, 0);
+    out.write(zeros.data(), static_cast<std::streamsize>(zeros.size()));
+  }
+  try {
+    OpenFrameSource(wav.string(), FrameSourceOptions{});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not a video"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tone.wav"), std::string::npos) << e.what();
+  }
+}
+
+TEST(VideoReader, TextFileIsRejectedWithItsName) {
+  ScratchDir dir;
+  const fs::path text = dir.path() / "notes.mp4";
+  std::ofstream(text) << "this is not a video at all\n";
+  EXPECT_THROW(
+      {
+        try {
+          OpenFrameSource(text.string(), FrameSourceOptions{});
+        } catch (const std::exception& e) {
+          EXPECT_NE(std::string(e.what()).find("notes.mp4"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      std::exception);
+}
+
+TEST(VideoReader, DamagedDataIsSkippedAndDecodingGoesOn) {
+  ScratchDir dir;
+  const std::string path = WriteLevels(dir.path() / "levels.mp4", 40);
+  std::string bytes = io::ReadFile(path);
+  // Garble a stretch in the middle of the media data (the index at the end stays intact).
+  const size_t start = bytes.size() / 3, length = bytes.size() / 6;
+  for (size_t i = start; i < start + length; ++i) bytes[i] = static_cast<char>(i * 131u + 7u);
+  const fs::path broken = dir.path() / "broken.mp4";
+  std::ofstream(broken, std::ios::binary) << bytes;
+  FrameSourceOptions options;
+  options.format = PixelFormat::kGray8;
+  auto source = OpenFrameSource(broken.string(), options);
+  VideoFrame frame;
+  long delivered = 0;
+  double last_pts = -1.0;
+  EXPECT_NO_THROW({
+    while (source->Next(&frame)) {
+      EXPECT_GT(frame.pts_ms, last_pts);
+      last_pts = frame.pts_ms;
+      ++delivered;
+    }
+  });
+  const FrameSourceReport& report = source->report();
+  EXPECT_GT(report.frames_damaged, 0);
+  EXPECT_FALSE(report.messages.empty());
+  EXPECT_GT(delivered, 5);          // frames before and after the damage
+  EXPECT_NEAR(last_pts, 39 * 40.0, 1e-6);  // decoding went on to the end
+}
+
+TEST(VideoReader, ReadsAY4mStreamFromAFifo) {
+  ScratchDir dir;
+  const fs::path fifo = dir.path() / "frames.y4m";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const std::string stream = Y4mStream(48, 32, 8, [](int k, int, int) { return 30 + 20 * k; });
+  std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << stream; });
+  FrameSourceOptions options;
+  options.format = PixelFormat::kGray8;
+  auto source = OpenFrameSource(fifo.string(), options);
+  VideoFrame frame;
+  int count = 0;
+  while (source->Next(&frame)) {
+    EXPECT_NEAR(frame.pts_ms, 40.0 * count, 1e-6);
+    EXPECT_NEAR(Mean(frame), 30.0 + 20.0 * count, 1.0);
+    ++count;
+  }
+  writer.join();
+  EXPECT_EQ(count, 8);
+}
+
+TEST(VideoReader, LiveModeDropsWhatASlowConsumerCannotTake) {
+  ScratchDir dir;
+  const fs::path fifo = dir.path() / "live.y4m";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  constexpr int kFrames = 24;
+  const std::string whole = Y4mStream(32, 32, kFrames, [](int k, int, int) { return 10 + 8 * k; });
+  const std::string header = whole.substr(0, whole.find('\n') + 1);
+  const size_t frame_bytes = (whole.size() - header.size()) / kFrames;
+  std::thread writer([&] {  // in real time, 25 frames a second, as `ffmpeg -re` would
+    std::ofstream out(fifo, std::ios::binary);
+    out << header << std::flush;
+    for (int k = 0; k < kFrames; ++k) {
+      out.write(whole.data() + header.size() + k * frame_bytes, static_cast<std::streamsize>(frame_bytes));
+      out.flush();
+      std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    }
+  });
+  FrameSourceOptions options;
+  options.format = PixelFormat::kGray8;
+  options.live = true;
+  auto source = OpenFrameSource(fifo.string(), options);
+  VideoFrame frame;
+  long seen = 0, last_index = -1;
+  while (source->Next(&frame)) {
+    EXPECT_GT(frame.frame_index, last_index);
+    last_index = frame.frame_index;
+    ++seen;
+    std::this_thread::sleep_for(std::chrono::milliseconds(110));  // a consumer 2.75× too slow
+  }
+  writer.join();
+  const FrameSourceReport& report = source->report();
+  EXPECT_EQ(report.frames_delivered, seen);
+  EXPECT_GT(report.frames_dropped, 0);
+  EXPECT_EQ(seen + report.frames_dropped, kFrames);
+  EXPECT_EQ(last_index, kFrames - 1);  // the newest frame is never the one dropped
+}
+
+TEST(VideoReader, V4l2WithoutACameraFailsClearly) {
+  if (access("/dev/video0", F_OK) == 0) GTEST_SKIP() << "a camera exists here";
+  try {
+    OpenFrameSource("v4l2:/dev/video0", FrameSourceOptions{});
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("v4l2:/dev/video0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(VideoReader, OptionsSayWhatIsWrong) {
+  FrameSourceOptions options;
+  std::string why;
+  EXPECT_TRUE(options.IsValid(&why));
+  options.capture_fps = 0.0;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("fps"), std::string::npos);
+  EXPECT_THROW(OpenFrameSource("x.mp4", options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dvm::media
