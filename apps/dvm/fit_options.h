@@ -1,0 +1,50 @@
+#pragma once
+// What `dvm train` and `dvm batch` share: the fit options on the command line, the
+// corpus pass with its progress and bad-line report, the fit and the model's write.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "fit/staged_fitter.h"
+#include "pipeline/corpus_builder.h"
+#include "pipeline/manifest.h"
+
+namespace dvm::app {
+
+struct TrainCliOptions {
+  std::string manifest_path;
+  std::string output_path;
+  std::string solver = "ceres";
+  std::string robust = "none";
+  std::string start_path;  // empty: the built-in model
+  bool joint = true;
+  bool strict = false;
+  int jobs = 1;
+  std::string roi;
+};
+
+// --solver, --robust, --joint/--no-joint, --start, --strict, --jobs, --roi.
+void AddTrainOptions(CLI::App& app, TrainCliOptions& options);
+
+// --roi x,y,w,h: where the tracker searches the mouth instead of below a detected face.
+void AddRoiOption(CLI::App& app, std::string& roi_text);
+// Sets measure.use_roi and measure.roi from the text (empty: leaves them); UsageError.
+void ApplyRoi(const std::string& roi_text, pipeline::MeasureOptions* measure);
+
+// The exit-status paragraph of --help for train and batch.
+extern const char* const kBadLinesHelp;
+
+// Reads the manifest and builds the corpus (printing progress on a terminal), prints
+// every bad line to stderr as "dvm-NAME: manifest:LINE: MEDIA: reason".
+pipeline::BuildResult BuildAndReport(const std::string& command, const pipeline::Manifest& manifest,
+                                     const pipeline::BuildOptions& options);
+
+// Fits the corpus, fills training.corpus and writes the model atomically; prints a
+// summary to stdout. With `reproducible`, wall times are left out of the model file
+// (training.stages[].seconds = 0) and printed instead. Throws when nothing is trainable
+// or (strict) when any line is bad.
+void FitAndWrite(const std::string& command, const TrainCliOptions& options,
+                 const pipeline::Manifest& manifest, const pipeline::BuildResult& built,
+                 bool reproducible);
+
+}  // namespace dvm::app

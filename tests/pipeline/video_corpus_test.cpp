@@ -1,0 +1,239 @@
+// The video path of the pipeline on a small rendered corpus (espeak-ng speech, a face
+// photo, known truth): measuring, bad lines, the cache (resume, reruns, shards, jobs).
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "../io/temp_dir.h"
+#include "audio/audio_source.h"
+#include "fit/staged_fitter.h"
+#include "io/atomic_file.h"
+#include "io/model_json.h"
+#include "media/video_writer.h"
+#include "pair_corpus.h"
+#include "pipeline/corpus_builder.h"
+#include "render/corpus_renderer.h"
+
+namespace dvm::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kFacePhoto = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
+
+void WriteNoFaceVideo(const std::string& d) {
+  // Grey frames over the speech of a good recording.
+  const audio::AudioClip clip = audio::ReadAudio(d + "/final_a1.mp4");
+  media::AudioTrack audio{clip.samples, static_cast<int>(clip.sample_rate_hz)};
+  media::VideoWriterOptions options;
+  options.width = 160;
+  options.height = 120;
+  io::AtomicFile file(d + "/noface.mp4");
+  media::VideoWriter writer(file.stream(), options, &audio, "noface.mp4");
+  media::VideoFrame frame;
+  frame.width = 160;
+  frame.height = 120;
+  frame.pixels.assign(160 * 120 * 3, 128);
+  for (int i = 0; i < 20; ++i) writer.Write(frame);
+  writer.Finish();
+  file.Commit();
+}
+
+class VideoCorpus : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!fs::exists(kFacePhoto)) return;
+    media::SilenceLibavLog();
+    dir_ = new dvm::testing::TempDir;
+    render::CorpusOptions options;
+    options.render.scene.width_px = 320;
+    options.render.scene.height_px = 240;
+    options.render.scene.mouth_width_px = 60.0;
+    options.render.scene.face_path = kFacePhoto;
+    options.render.scene.noise_sigma = 1.0;
+    const auto list = render::ParseSyllableList("a1\nba1\no1\n", "list.txt");
+    render::RenderCorpus(list, testing::SampleReferenceModel(), options, Corpus());
+    WriteNoFaceVideo(Corpus());
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  void SetUp() override {
+    if (!dir_) GTEST_SKIP() << "no face photo " << kFacePhoto << " (package facedetect)";
+  }
+  static std::string Corpus() { return dir_->File("corpus"); }
+  static std::string ManifestPath() { return Corpus() + "/manifest.tsv"; }
+
+  static dvm::testing::TempDir* dir_;
+};
+dvm::testing::TempDir* VideoCorpus::dir_ = nullptr;
+
+std::string CorpusText(const fit::Corpus& corpus) {
+  // Every number of every recording, exactly.
+  std::string out;
+  for (const fit::Recording& r : corpus.recordings) {
+    out += r.name + " " + io::FormatNumber(r.mw0_px) + "\n";
+    for (const auto& p : r.timeline.phones) out += p.viseme + io::FormatNumber(p.start_ms) + ",";
+    for (size_t i = 0; i < r.times_ms.size(); ++i) {
+      out += io::FormatNumber(r.times_ms[i]) + (r.valid[i] ? "" : "x");
+      for (const auto& v : r.values_mw) out += "," + io::FormatNumber(v[i]);
+      out += "\n";
+    }
+  }
+  return out;
+}
+
+size_t FilesNamed(const std::string& dir, const std::string& name) {
+  size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) n += e.path().filename() == name ? 1 : 0;
+  return n;
+}
+
+TEST_F(VideoCorpus, MeasuresVideosOnTheStreamClockInMW0) {
+  const BuildResult r = BuildCorpus(ReadManifest(ManifestPath()), {});
+  ASSERT_EQ(r.used, 3) << (r.bad_lines.empty() ? "" : r.bad_lines[0].reason);
+  EXPECT_EQ(r.measured, 3);
+  for (const fit::Recording& rec : r.corpus.recordings) {
+    EXPECT_NEAR(rec.mw0_px, 60.0, 3.0) << rec.name;
+    // The segmenter's speech lies inside the recording, after its lead silence.
+    const auto speech = model::SpeechPhones(rec.timeline);
+    ASSERT_FALSE(speech.empty());
+    EXPECT_GT(speech.front().start_ms, 100.0);
+    EXPECT_LT(speech.back().end_ms, rec.times_ms.back());
+    EXPECT_GT(rec.ValidCount(), static_cast<long>(3 * rec.times_ms.size()));
+  }
+}
+
+TEST_F(VideoCorpus, BadLinesAreReportedAndTheGoodOnesUsed) {
+  const std::string d = Corpus();
+  {
+    std::ofstream corrupt(d + "/corrupt.mp4", std::ios::binary);
+    const std::string head = io::ReadFile(d + "/final_a1.mp4").substr(0, 2000);
+    corrupt << head;  // a truncated MP4
+  }
+  const std::string text = io::ReadFile(ManifestPath()) +
+                           "missing.mp4\ta1\n"
+                           "noface.mp4\ta1\n"
+                           "corrupt.mp4\ta1\n"
+                           "final_a1.mp4\ta1 qq1\n";
+  io::WriteFileAtomically(d + "/bad.tsv", text);
+  const pipeline::Manifest manifest = ReadManifest(d + "/bad.tsv");
+  const int first_bad = manifest.entries.back().line - 2;  // missing.mp4
+  const BuildResult r = BuildCorpus(manifest, {});
+  EXPECT_EQ(r.used, 3);
+  ASSERT_EQ(r.bad_lines.size(), 4u);
+  const char* expect[] = {"missing.mp4", "noface.mp4", "corrupt.mp4", "qq1"};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(r.bad_lines[k].line, first_bad + k);
+    EXPECT_NE(r.bad_lines[k].reason.find(expect[k]), std::string::npos) << r.bad_lines[k].reason;
+  }
+  EXPECT_NE(r.bad_lines[1].reason.find("no face"), std::string::npos) << r.bad_lines[1].reason;
+}
+
+TEST_F(VideoCorpus, CacheResumesRerunsOnlyWhatIsMissingAndGivesTheSameCorpus) {
+  dvm::testing::TempDir cache;
+  const pipeline::Manifest manifest = ReadManifest(ManifestPath());
+  BuildOptions options;
+  options.cache_dir = cache.path().string();
+  const BuildResult first = BuildCorpus(manifest, options);
+  ASSERT_EQ(first.used, 3);
+  EXPECT_EQ(first.measured, 3);
+  EXPECT_EQ(FilesNamed(options.cache_dir, "entry.json"), 3u);
+
+  const BuildResult again = BuildCorpus(manifest, options);
+  EXPECT_EQ(again.measured, 0);
+  EXPECT_EQ(again.cached, 3);
+  EXPECT_EQ(CorpusText(again.corpus), CorpusText(first.corpus));
+  EXPECT_EQ(again.corpus_sha256, first.corpus_sha256);
+
+  // A run killed before an entry was complete left no entry.json: only that is redone.
+  for (const auto& e : fs::recursive_directory_iterator(options.cache_dir)) {
+    if (e.path().filename() == "entry.json") {
+      fs::remove(e.path());
+      break;
+    }
+  }
+  const BuildResult resumed = BuildCorpus(manifest, options);
+  EXPECT_EQ(resumed.measured, 1);
+  EXPECT_EQ(CorpusText(resumed.corpus), CorpusText(first.corpus));
+
+  // Two jobs, a fresh cache: the same corpus bit for bit, so the same model.
+  dvm::testing::TempDir other;
+  BuildOptions two = options;
+  two.cache_dir = other.path().string();
+  two.jobs = 2;
+  const BuildResult parallel = BuildCorpus(manifest, two);
+  EXPECT_EQ(parallel.measured, 3);
+  EXPECT_EQ(CorpusText(parallel.corpus), CorpusText(first.corpus));
+  fit::FitOptions fit1, fit2;
+  fit1.threads = 1;
+  fit2.threads = 2;
+  auto model_text = [](fit::FitResult r) {
+    for (auto& s : r.model.training->stages) s.seconds = 0.0;
+    return io::FormatModel(r.model);
+  };
+  EXPECT_EQ(model_text(fit::FitModel(first.corpus, model::DefaultModel(), fit1)),
+            model_text(fit::FitModel(parallel.corpus, model::DefaultModel(), fit2)));
+}
+
+TEST_F(VideoCorpus, ShardsFillTheSharedCacheAndAFinalRunMeasuresNothing) {
+  dvm::testing::TempDir cache;
+  const pipeline::Manifest manifest = ReadManifest(ManifestPath());
+  BuildOptions options;
+  options.cache_dir = cache.path().string();
+  options.shard_count = 2;
+  options.shard_index = 0;
+  const BuildResult one = BuildCorpus(manifest, options);
+  options.shard_index = 1;
+  const BuildResult two = BuildCorpus(manifest, options);
+  EXPECT_EQ(one.measured + two.measured, 3);
+  EXPECT_EQ(one.skipped + two.skipped, 3);
+  EXPECT_GT(one.measured, 0);
+  EXPECT_GT(two.measured, 0);
+  options.shard_count = 1;
+  options.shard_index = 0;
+  const BuildResult final_run = BuildCorpus(manifest, options);
+  EXPECT_EQ(final_run.measured, 0);
+  EXPECT_EQ(final_run.used, 3);
+}
+
+TEST_F(VideoCorpus, AChangedVideoIsMeasuredAgainAndAFailureIsCached) {
+  dvm::testing::TempDir cache;
+  const std::string d = Corpus();
+  fs::copy_file(d + "/final_a1.mp4", d + "/changing.mp4", fs::copy_options::overwrite_existing);
+  io::WriteFileAtomically(d + "/changing.tsv", "changing.mp4\ta1\n");
+  BuildOptions options;
+  options.cache_dir = cache.path().string();
+  EXPECT_EQ(BuildCorpus(ReadManifest(d + "/changing.tsv"), options).measured, 1);
+  EXPECT_EQ(BuildCorpus(ReadManifest(d + "/changing.tsv"), options).measured, 0);
+  fs::copy_file(d + "/final_o1.mp4", d + "/changing.mp4", fs::copy_options::overwrite_existing);
+  // Same transcript, other content (o1 spoken): a new key, measured again.
+  const BuildResult changed = BuildCorpus(ReadManifest(d + "/changing.tsv"), options);
+  EXPECT_EQ(changed.measured, 1);
+  // A video whose content fails (no face) is cached as a failure and reported again
+  // without measuring; a file that cannot be opened is not cached (tried again).
+  fs::copy_file(d + "/noface.mp4", d + "/changing.mp4", fs::copy_options::overwrite_existing);
+  const BuildResult failed = BuildCorpus(ReadManifest(d + "/changing.tsv"), options);
+  ASSERT_EQ(failed.failed, 1);
+  EXPECT_EQ(FilesNamed(options.cache_dir, "failure.txt"), 1u);
+  const BuildResult failed_again = BuildCorpus(ReadManifest(d + "/changing.tsv"), options);
+  ASSERT_EQ(failed_again.failed, 1);
+  EXPECT_TRUE(failed_again.outcomes[0].cached);
+  EXPECT_EQ(failed_again.bad_lines[0].reason, failed.bad_lines[0].reason);
+  BuildOptions retry = options;
+  retry.retry_failed = true;
+  const BuildResult retried = BuildCorpus(ReadManifest(d + "/changing.tsv"), retry);
+  EXPECT_FALSE(retried.outcomes[0].cached);
+  EXPECT_EQ(retried.failed, 1);
+  {
+    std::ofstream(d + "/changing.mp4", std::ios::binary) << "not a video";
+  }
+  EXPECT_EQ(BuildCorpus(ReadManifest(d + "/changing.tsv"), options).failed, 1);
+  EXPECT_EQ(FilesNamed(options.cache_dir, "failure.txt"), 1u);
+}
+
+}  // namespace
+}  // namespace dvm::pipeline
