@@ -515,7 +515,8 @@ double RefineCentre(const Patch& patch, const Geometry& g, Curve curve, const Fi
 // k·((1−a)·d·(1 − c·d/R) + a·√(d·R)) with the distance d from the tip (a = 0 a pointed
 // corner, a = 1 an ellipse's round end; c lets the sides bow over the window R); blurred by a Gaussian of σ across the tip, plus a baseline, it is fitted by least
 // squares to the columns from 6 px beyond the tip to R inside (R = 4 to 6 px). side = +1 for the right
-// corner, −1 for the left; returns the tip in the patch frame (u, v).
+// corner, −1 for the left; returns the tip in the patch frame (u, v), v from the columns'
+// centroids (see the end).
 cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
   const double tilt = g.sin_a / g.cos_a;
   const cv::Point2d corner(g.du + side * g.half * g.cos_a, g.dv + side * g.half * g.sin_a);
@@ -528,6 +529,9 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
   const double line_in = corner.y - side * reach * g.sin_a;
   const double above = line_in - top_in + 3.0, below = bottom_in - line_in + 3.0;
   std::vector<double> d0, mass;
+  std::vector<std::vector<double>> coverage;  // per column: mouth cover (0 to 1) per row
+  const int band_above = static_cast<int>(std::ceil(above / patch.step));
+  const int band_rows = band_above + static_cast<int>(std::ceil(below / patch.step)) + 1;
   for (int i = 0; i < patch.cols; ++i) {
     const double u = patch.U(i);
     const double d = side * (corner.x - u);
@@ -546,6 +550,14 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
     }
     d0.push_back(d);
     mass.push_back(0.5 * (integral + (r1 - r0)) * patch.step);
+    // The column's mouth cover, row by row from the corner line (for the tip's v).
+    const double r_line = patch.Row(line);
+    std::vector<double> cover(band_rows);
+    for (int t = 0; t < band_rows; ++t) {
+      const double r = r_line + (t - band_above);
+      cover[t] = (r >= r_iu && r <= r_il) ? 1.0 : 0.5 * (Sample(patch.m, patch.rows, i, r) + 1.0);
+    }
+    coverage.push_back(std::move(cover));
   }
   if (d0.size() < 6) return corner;
   // The thickness profile is linear in slope and baseline: for given tip, roundness, blur
@@ -638,7 +650,47 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
   CoordinateSearch(energy, bounds, {kTip, kRound, kSigma, kBend}, first, least, 400, &x);
   // Positive kTip moves the tip outwards (d is measured inwards from the old tip).
   const double u = corner.x + side * x[kTip];
-  return {u, corner.y + (u - corner.x) * tilt};
+  const double on_line = corner.y + (u - corner.x) * tilt;
+  // The tip's v from the centroids of the columns inside it (a mouth whose lower lip
+  // leaves the corner more steeply than its upper has its tip above the band's middle).
+  // Both lips' extents grow alike from the tip, pointed or round, so a column's centroid
+  // is off the tip by a fixed share of its thickness: fitted on the thickness, weighted
+  // by it, the line's value at zero thickness is the tip's (at most 2 px off the line).
+  // What skin scores leak into the band, row by row, is measured on the columns beyond
+  // the tip; a column's own coverage c then shows as c + (1 − c)·leak.
+  std::vector<double> leak(band_rows, 0.0);
+  int leak_n = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (d0[k] + x[kTip] >= -1.5) continue;
+    for (int t = 0; t < band_rows; ++t) leak[t] += coverage[k][t];
+    ++leak_n;
+  }
+  for (double& l : leak) l = leak_n > 0 ? std::clamp(l / leak_n, 0.0, 0.8) : 0.0;
+  double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+  for (size_t k = 0; k < n; ++k) {
+    if (mass[k] < 0.5) continue;
+    double own = 0.0, moment = 0.0;
+    for (int t = 0; t < band_rows; ++t) {
+      const double c = std::max(0.0, (coverage[k][t] - leak[t]) / (1.0 - leak[t]));
+      own += c;
+      moment += c * (t - band_above) * patch.step;
+    }
+    if (own < 0.5 / patch.step) continue;
+    const double thick = mass[k], w = mass[k];
+    const double y = moment / own;
+    sw += w;
+    sx += w * thick;
+    sy += w * y;
+    sxx += w * thick * thick;
+    sxy += w * thick * y;
+  }
+  double v = on_line;
+  const double det = sw * sxx - sx * sx;
+  if (sw > 0.0 && det > 1e-9 * sw * sw) {
+    const double intercept = (sxx * sy - sx * sxy) / det;
+    v = on_line + std::clamp(intercept, -2.0, 2.0);
+  }
+  return {u, v};
 }
 
 // The interior's dark (or bright) mass across the gap at the centre, in px: for a thin gap
