@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -36,6 +37,18 @@ cv::Mat Rows(const std::vector<cv::Vec3d>& colours) {
     for (int k = 0; k < 3; ++k) rows.at<double>(static_cast<int>(i), k) = colours[i][k];
   }
   return rows;
+}
+
+// The colour samples of a mouth start: upper-lip rows first, no interior yet.
+ColourSamples Samples(std::vector<cv::Vec3d> upper_lip, const std::vector<cv::Vec3d>& lower_lip,
+                      const std::vector<cv::Vec3d>& skin) {
+  ColourSamples samples;
+  samples.upper_lip_rows = static_cast<int>(upper_lip.size());
+  upper_lip.insert(upper_lip.end(), lower_lip.begin(), lower_lip.end());
+  samples.lip = Rows(upper_lip);
+  samples.skin = Rows(skin);
+  samples.interior = cv::Mat(0, 3, CV_64F);
+  return samples;
 }
 
 }  // namespace
@@ -146,17 +159,9 @@ std::optional<MouthStart> MouthFinder::FindMouth(const cv::Mat& bgr, const cv::R
       }
     }
   }
-  start.samples.upper_lip_rows = static_cast<int>(lips.size());
-  lips.insert(lips.end(), lower_lips.begin(), lower_lips.end());
-  start.samples.lip = Rows(lips);
-  start.samples.skin = Rows(skin_pixels);
-  start.samples.interior = cv::Mat(0, 3, CV_64F);
+  start.samples = Samples(std::move(lips), lower_lips, skin_pixels);
   return start;
 }
-
-}  // namespace dvm::tracking
-
-namespace dvm::tracking {
 
 MouthStart MouthFinder::GuessFromFace(const cv::Mat& bgr, const cv::Rect& face) {
   MouthStart start;
@@ -185,11 +190,7 @@ MouthStart MouthFinder::GuessFromFace(const cv::Mat& bgr, const cv::Rect& face) 
       }
     }
   }
-  start.samples.upper_lip_rows = static_cast<int>(lips.size());
-  lips.insert(lips.end(), lower_lips.begin(), lower_lips.end());
-  start.samples.lip = Rows(lips);
-  start.samples.skin = Rows(skin);
-  start.samples.interior = cv::Mat(0, 3, CV_64F);
+  start.samples = Samples(std::move(lips), lower_lips, skin);
   return start;
 }
 
