@@ -2,8 +2,9 @@
 // bench_tracking --dump WIDTH splines|ellipses NOISE BLUR DIR   (one case, frame by frame)
 //
 // Accuracy: drawn mouths (tests/tracking/drawn_mouth.h: ellipses and splines, two noise
-// levels, mouths 40 to 160 px, several seeds), encoded as H.264 (CRF 23), tracked from
-// the file, compared with the drawn truth; the table ends with the targets.
+// levels, mouths 40 to 160 px, several seeds), then `dvm render`'s own mouths (plain face
+// and photograph, motion, noise), encoded as H.264 (CRF 23), tracked from the file,
+// compared with the drawn truth; each table ends with the targets.
 // Speed: every GRID clip, `ffmpeg -threads 1 -i … -f null -` against `TrackVideo`
 // (decode + track + CSV write, one decoding thread) in the same run, best of 3 each.
 // Live: a GRID clip fed into a FIFO by `ffmpeg -re` as y4m, tracked in live mode: work per
@@ -22,7 +23,9 @@
 #include <string>
 #include <vector>
 
+#include "render/face_scene.h"
 #include "tracking/drawn_mouth.h"
+#include "media/video_reader.h"
 #include "tracking/track_video.h"
 
 namespace fs = std::filesystem;
@@ -44,6 +47,22 @@ std::vector<dvm::testing::TrackedMouth> Tracked(const dvm::io::Track& track) {
   for (const auto& f : track.frames) out.push_back({f.ok, f.values[0], f.values[1], f.values[2], f.values[3]});
   return out;
 }
+
+// Several seeds of one case: mean errors (lost frames summed), worst p99 and closed share.
+struct SeedSummary {
+  ErrorStats mean;
+  double worst_p99 = 0.0, worst_closed = 1.0;
+  void Add(const ErrorStats& e, int seeds) {
+    mean.mae_width += e.mae_width / seeds;
+    mean.mae_opening += e.mae_opening / seeds;
+    mean.mean_signed_opening += e.mean_signed_opening / seeds;
+    mean.mae_upper += e.mae_upper / seeds;
+    mean.mae_lower += e.mae_lower / seeds;
+    mean.lost += e.lost;
+    worst_p99 = std::max(worst_p99, e.p99_opening);
+    worst_closed = std::min(worst_closed, e.closed_ok_fraction);
+  }
+};
 
 // With `dump`, prints every frame's truth and track and keeps the video and an overlay.
 ErrorStats RunDrawn(const fs::path& dir, const Case& c, unsigned seed, int frames, bool dump = false) {
@@ -90,23 +109,111 @@ void Accuracy(const fs::path& dir, int frames, int seeds) {
       {100, DrawStyle::kEllipses, 6, 1.0}, {160, DrawStyle::kSplines, 6, 1.2},
   };
   for (const Case& c : cases) {
-    ErrorStats sum;
-    double worst_p99 = 0.0, worst_closed = 1.0;
-    for (int s = 0; s < seeds; ++s) {
-      const ErrorStats e = RunDrawn(dir, c, 11u + static_cast<unsigned>(s), frames);
-      sum.mae_width += e.mae_width / seeds;
-      sum.mae_opening += e.mae_opening / seeds;
-      sum.mae_upper += e.mae_upper / seeds;
-      sum.mae_lower += e.mae_lower / seeds;
-      sum.lost += e.lost;
-      worst_p99 = std::max(worst_p99, e.p99_opening);
-      worst_closed = std::min(worst_closed, e.closed_ok_fraction);
-    }
+    SeedSummary sum;
+    for (int s = 0; s < seeds; ++s) sum.Add(RunDrawn(dir, c, 11u + static_cast<unsigned>(s), frames), seeds);
     std::printf("%6.0f %-8s %5.1f %4.1f | %7.3f %7.3f %7.3f %7.3f %7.3f | %5.1f%% %5d\n", c.width_px,
-                c.style == DrawStyle::kSplines ? "splines" : "ellipses", c.noise, c.blur, sum.mae_width,
-                sum.mae_opening, sum.mae_upper, sum.mae_lower, worst_p99, 100.0 * worst_closed, sum.lost);
+                c.style == DrawStyle::kSplines ? "splines" : "ellipses", c.noise, c.blur, sum.mean.mae_width,
+                sum.mean.mae_opening, sum.mean.mae_upper, sum.mean.mae_lower, sum.worst_p99,
+                100.0 * sum.worst_closed, sum.mean.lost);
     std::fflush(stdout);
   }
+  std::printf("targets: >=100 px: width <= 1.0, opening <= 0.5, upper/lower <= 0.8, p99 opening <= 2, "
+              "no lost; 40 px: width <= 1.0, opening <= 0.5; closed ok >= 95 %%\n\n");
+}
+
+// `dvm render`'s own mouths (render::FaceScene: lip shading, teeth, a tongue, the closed
+// lips' seam, a speaker's look), on its plain face with an ROI or composited onto the
+// facedetect photograph (found by the face detector), through H.264.
+struct RenderCase {
+  double mw0_px;
+  bool photo;
+  bool motion;
+  double noise;
+  double blur;
+};
+
+constexpr const char* kFacePhoto = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
+
+ErrorStats RunRendered(const fs::path& dir, const RenderCase& c, unsigned seed, int frames) {
+  dvm::render::SceneOptions scene;
+  scene.mouth_width_px = c.mw0_px;
+  if (c.photo) {
+    scene.face_path = kFacePhoto;
+    scene.width_px = std::max(320, static_cast<int>(5.4 * c.mw0_px) & ~1);
+    scene.height_px = (scene.width_px * 3 / 4) & ~1;
+  } else {
+    scene.width_px = std::max(160, static_cast<int>(2.4 * c.mw0_px) & ~1);
+    scene.height_px = std::max(120, static_cast<int>(1.8 * c.mw0_px) & ~1);
+  }
+  scene.motion = c.motion;
+  scene.noise_sigma = c.noise;
+  scene.blur_sigma_px = c.blur;
+  scene.seed = seed;
+  scene.speaker_seed = seed + 100;
+  dvm::render::FaceScene face(scene);
+  // The drawn-mouth sequence in MW0 units (its scale is 1 / 100 of the mean width).
+  const auto sequence = dvm::testing::MouthSequence(frames, 1.0, cv::Point2d(0, 0), seed);
+  std::vector<dvm::testing::DrawnMouth> truth;
+  std::vector<cv::Mat> images;
+  dvm::media::VideoFrame frame;
+  for (int k = 0; k < frames; ++k) {
+    const auto& m = sequence[static_cast<size_t>(k)];
+    const dvm::render::FrameTruth t = face.Render(40.0 * k, {m.width_px, m.opening_px, m.upper_px, m.lower_px}, &frame);
+    dvm::testing::DrawnMouth drawn;
+    drawn.width_px = t.shape_px.width_px;
+    drawn.opening_px = t.shape_px.opening_px;
+    drawn.upper_px = t.shape_px.upper_px;
+    drawn.lower_px = t.shape_px.lower_px;
+    drawn.centre_x_px = t.pose.centre_x_px;
+    drawn.centre_y_px = t.pose.centre_y_px;
+    truth.push_back(drawn);
+    images.push_back(cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()).clone());
+  }
+  const std::string video = (dir / "rendered.mp4").string();
+  dvm::testing::WriteVideo(video, images, 23);
+  dvm::tracking::TrackVideoOptions options;
+  options.input = video;
+  if (!c.photo) {
+    const double w = c.mw0_px;
+    options.use_roi = true;
+    options.roi = {static_cast<int>(truth[0].centre_x_px - 0.85 * w), static_cast<int>(truth[0].centre_y_px - 0.6 * w),
+                   static_cast<int>(1.7 * w), static_cast<int>(1.2 * w)};
+  }
+  const auto tracked = Tracked(dvm::tracking::TrackVideo(options).track);
+  if (std::getenv("DVM_BENCH_DUMP") != nullptr) {
+    for (size_t k = 0; k < truth.size() && k < tracked.size(); ++k) {
+      std::printf("%4zu  %6.2f %6.2f  %6.2f %6.2f  %6.2f %6.2f  %6.2f %6.2f\n", k, truth[k].width_px,
+                  tracked[k].width_px, truth[k].opening_px, tracked[k].opening_px, truth[k].upper_px,
+                  tracked[k].upper_px, truth[k].lower_px, tracked[k].lower_px);
+    }
+  }
+  return dvm::testing::CompareWithTruth(truth, tracked);
+}
+
+void RenderedAccuracy(const fs::path& dir, int frames, int seeds) {
+  std::printf("accuracy on dvm render's mouths (H.264 CRF 23, %d frames a run, %d seeds)\n", frames, seeds);
+  std::printf("%6s %-6s %-6s %5s %4s | %7s %7s %7s %7s %7s %7s | %6s %5s\n", "MW0", "face", "motion", "noise",
+              "blur", "width", "opening", "bias", "upper", "lower", "p99op", "closed", "lost");
+  const bool photo = fs::exists(kFacePhoto);
+  std::vector<RenderCase> cases = {
+      {40, false, false, 2, 0.6}, {100, false, false, 2, 0.6}, {100, false, true, 6, 1.0}, {160, false, true, 6, 1.2},
+  };
+  if (photo) cases.push_back({60, true, true, 2, 0.6});
+  if (const char* only = std::getenv("DVM_BENCH_RENDER_MW0")) {
+    std::vector<RenderCase> kept;
+    for (const RenderCase& c : cases) if (c.mw0_px == std::atof(only)) kept.push_back(c);
+    cases = kept;
+  }
+  for (const RenderCase& c : cases) {
+    SeedSummary sum;
+    for (int s = 0; s < seeds; ++s) sum.Add(RunRendered(dir, c, 21u + static_cast<unsigned>(s), frames), seeds);
+    std::printf("%6.0f %-6s %-6s %5.1f %4.1f | %7.3f %7.3f %+7.3f %7.3f %7.3f %7.3f | %5.1f%% %5d\n", c.mw0_px,
+                c.photo ? "photo" : "plain", c.motion ? "yes" : "no", c.noise, c.blur, sum.mean.mae_width,
+                sum.mean.mae_opening, sum.mean.mean_signed_opening, sum.mean.mae_upper, sum.mean.mae_lower,
+                sum.worst_p99, 100.0 * sum.worst_closed, sum.mean.lost);
+    std::fflush(stdout);
+  }
+  if (!photo) std::printf("(no photo case: %s missing; install facedetect)\n", kFacePhoto);
   std::printf("targets: >=100 px: width <= 1.0, opening <= 0.5, upper/lower <= 0.8, p99 opening <= 2, "
               "no lost; 40 px: width <= 1.0, opening <= 0.5; closed ok >= 95 %%\n\n");
 }
@@ -239,6 +346,7 @@ void LiveAndMemory(const fs::path& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dvm::media::SilenceLibavLog();  // x264's banner on every test video would bury the tables
   bool accuracy = false, speed = false, live = false;
   std::string dump_dir;
   Case dump_case{};
@@ -273,6 +381,7 @@ int main(int argc, char** argv) {
   if (speed) Speed(dir);
   if (live) LiveAndMemory(dir);
   if (accuracy) Accuracy(dir, frames, seeds);
+  if (accuracy) RenderedAccuracy(dir, frames, seeds);
   fs::remove_all(dir);
   return 0;
 }

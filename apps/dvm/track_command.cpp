@@ -30,7 +30,7 @@ void ParseSize(const std::string& text, dvm::media::FrameSourceOptions* source) 
 
 int main(int argc, char** argv) {
   dvm::tracking::TrackVideoOptions options;
-  std::string roi_text, size_text;
+  std::string roi_text, size_text, corners = "tip";
   return dvm::app::RunCommand(
       argc, argv, "track",
       "Track the lips in a video with a deformable lip template: width, opening, upper and "
@@ -46,6 +46,12 @@ int main(int argc, char** argv) {
         app.add_option("--roi", roi_text,
                        "search the mouth in this region (x,y,w,h px) instead of below the "
                        "detected face");
+        app.add_option("--corners", corners,
+                       "where the mouth corners are: 'tip', the lips' extrapolated tip (as "
+                       "dvm render's truth), or 'visible', where the lip colour ends (as "
+                       "68-point landmark annotations)")
+            ->check(CLI::IsMember({"tip", "visible"}))
+            ->capture_default_str();
         app.add_flag("--live", options.source.live,
                      "process a pipe or FIFO as it comes, dropping frames when behind "
                      "(cameras always are)");
@@ -62,6 +68,7 @@ int main(int argc, char** argv) {
           options.use_roi = true;
         }
         if (!size_text.empty()) ParseSize(size_text, &options.source);
+        options.corner_tips = corners == "tip";
         std::string why;
         if (!options.IsValid(&why)) throw dvm::app::UsageError(why);
         options.keep_frames = false;

@@ -1,5 +1,6 @@
 #include "media/frame_converter.h"
 
+#include <cstring>
 #include <stdexcept>
 
 extern "C" {
@@ -49,10 +50,11 @@ void FrameConverter::Convert(const AVFrame* frame, PixelFormat format, VideoFram
   }
   const AVPixelFormat target = format == PixelFormat::kBgr24 ? AV_PIX_FMT_BGR24 : AV_PIX_FMT_GRAY8;
   // Full horizontal chroma interpolation: the lip/skin boundary is mostly a chroma edge,
-  // and the fast path's chroma replication would put it on even columns only.
+  // and the fast path's chroma replication would put it on even columns only. Without
+  // SWS_ACCURATE_RND (±1 in the last bit) swscale keeps its SIMD paths: 5× faster.
   SwsContext* context = sws_getCachedContext(
       context_.release(), frame->width, frame->height, source_format, frame->width,
-      frame->height, target, SWS_BILINEAR | SWS_FULL_CHR_H_INT | SWS_ACCURATE_RND, nullptr,
+      frame->height, target, SWS_BILINEAR | SWS_FULL_CHR_H_INT, nullptr,
       nullptr, nullptr);
   // (A new geometry or format may get a new context at the old address: compare them.)
   const bool fresh = frame->width != details_width_ || frame->height != details_height_ ||
@@ -85,9 +87,15 @@ void FrameConverter::Convert(const AVFrame* frame, PixelFormat format, VideoFram
     details_range_ = range;
     details_matrix_ = matrix;
   }
-  uint8_t* planes[4] = {out->pixels.data(), nullptr, nullptr, nullptr};
+  // swscale's SIMD converters may write a little past the last pixel: convert into a
+  // buffer with room to spare, then copy the picture out.
+  const size_t bytes = out->pixels.size();
+  constexpr size_t kSlackBytes = 256;
+  if (scratch_.size() < bytes + kSlackBytes) scratch_.resize(bytes + kSlackBytes);
+  uint8_t* planes[4] = {scratch_.data(), nullptr, nullptr, nullptr};
   int strides[4] = {frame->width * channels, 0, 0, 0};
   sws_scale(context, frame->data, frame->linesize, 0, frame->height, planes, strides);
+  std::memcpy(out->pixels.data(), scratch_.data(), bytes);
 }
 
 }  // namespace dvm::media

@@ -2,7 +2,9 @@
 // Internal to dvm_media: turns a decoded AVFrame of any pixel format into a VideoFrame's
 // packed BGR or gray bytes through libswscale (one cached context per input geometry).
 
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "media/video_reader.h"
 
@@ -26,6 +28,7 @@ class FrameConverter {
     void operator()(SwsContext* context) const;
   };
   std::unique_ptr<SwsContext, SwsFreer> context_;
+  std::vector<std::uint8_t> scratch_;  // the converted picture with slack after it
   // The colour details last given to context_ (range, matrix), to set them only on change.
   int details_range_ = -1;
   int details_matrix_ = -1;

@@ -49,7 +49,7 @@
 namespace dvm::pipeline {
 
 // Bump when the measuring changes in a way that makes old cache entries wrong.
-inline constexpr const char* kMeasureVersion = "dvm-measure/1";
+inline constexpr const char* kMeasureVersion = "dvm-measure/2";
 
 struct MeasureOptions {
   audio::SegmenterOptions segmenter;

@@ -7,7 +7,9 @@ add_library(dvm_tracking STATIC
   lip_tracker.cpp
   mouth_finder.cpp
   overlay.cpp
+  contour_refinement.cpp
   template_fitter.cpp
+  template_patch.cpp
   track_video.cpp
 )
 add_library(dvm::tracking ALIAS dvm_tracking)
@@ -15,3 +17,6 @@ target_include_directories(dvm_tracking PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(dvm_tracking SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(dvm_tracking PUBLIC opencv_core opencv_imgproc opencv_objdetect dvm::io dvm::media)
 dvm_target_defaults(dvm_tracking)
+# The template energies' inner loops take square roots of values known to be >= 0: without
+# errno to set, the compiler can vectorise them.
+target_compile_options(dvm_tracking PRIVATE -fno-math-errno)

@@ -36,6 +36,10 @@ struct FitOptions {
   int max_passes = 3;         // patch recentrings per frame
   // Openings whose dark mass is below this read as closed lips (px).
   double closure_threshold_px = 0.6;
+  // Corners at the lips' tip, extrapolated from how their thickness grows near it (as a
+  // renderer's truth measures them), or, false, where the template's lip colour ends (as
+  // 68-point landmark annotations place them: on GRID about 5 px narrower).
+  bool corner_tips = true;
 
   bool IsValid(std::string* why) const;
 };

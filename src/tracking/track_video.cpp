@@ -129,6 +129,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   std::unique_ptr<media::FrameSource> source = media::OpenFrameSource(options.input, source_options);
 
   TrackerOptions tracker_options;
+  tracker_options.fit.corner_tips = options.corner_tips;
   if (options.use_roi) {
     tracker_options.roi = cv::Rect(options.roi.x, options.roi.y, options.roi.width, options.roi.height);
   }

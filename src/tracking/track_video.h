@@ -40,6 +40,7 @@ struct TrackVideoOptions {
   std::string overlay_path;   // MP4 with the template drawn; empty: none
   bool use_roi = false;       // search the mouth in `roi` instead of below a detected face
   MouthRegionPx roi;
+  bool corner_tips = true;    // see FitOptions::corner_tips
   media::FrameSourceOptions source;  // live mode, capture size and fps, threads
   bool keep_frames = true;    // result.track.frames holds every frame (off for long runs)
   int overlay_crf = 20;

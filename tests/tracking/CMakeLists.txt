@@ -2,7 +2,8 @@
 # the frame sources (file, damaged file, pipe, live FIFO), and GRID when present.
 if(TARGET dvm::tracking)
   dvm_add_test(NAME tracking
-    SOURCES drawn_mouth.cpp lip_template_test.cpp template_fitter_test.cpp track_video_test.cpp
+    SOURCES drawn_mouth.cpp lip_template_test.cpp template_fitter_test.cpp template_patch_test.cpp
+            track_video_test.cpp
             video_reader_test.cpp
     LIBS dvm::tracking dvm::media dvm::io)
   target_include_directories(tracking_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)

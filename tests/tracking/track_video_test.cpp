@@ -52,10 +52,11 @@ std::vector<testing::TrackedMouth> Tracked(const io::Track& track) {
   return out;
 }
 
-testing::ErrorStats TrackRendered(const Rendered& r, const fs::path& dir) {
+testing::ErrorStats TrackRendered(const Rendered& r, const fs::path& dir, bool corner_tips = true) {
   const std::string video = (dir / "mouth.mp4").string();
   testing::WriteVideo(video, r.frames, 23);
   TrackVideoOptions options;
+  options.corner_tips = corner_tips;
   options.input = video;
   options.use_roi = true;
   options.roi = r.roi;
@@ -75,6 +76,10 @@ TEST(TrackVideo, LargeNoisyCompressedMouthsMeetTheAccuracyTargets) {
     EXPECT_LE(e.mae_upper, 0.8);
     EXPECT_LE(e.mae_lower, 0.8);
     EXPECT_LE(e.p99_opening, 2.0);
+    // Beyond the targets, what this clip gives now (0.13 / 0.07 px, bias +0.11 / +0.06):
+    // teeth under the upper lip once made every open frame ~1 px too tall.
+    EXPECT_LE(e.mae_opening, 0.25);
+    EXPECT_LE(std::abs(e.mean_signed_opening), 0.25);
     EXPECT_GT(e.closed_frames, 10);
     EXPECT_GE(e.closed_ok_fraction, 0.95);
   }
@@ -90,6 +95,21 @@ TEST(TrackVideo, FortyPixelMouthsMeetTheAccuracyTargets) {
     EXPECT_LE(e.mae_width, 1.0);
     EXPECT_GE(e.closed_ok_fraction, 0.95);
   }
+}
+
+// Spline-drawn lips end in pointed tips that thin out below the lip score's reach: the
+// template's own corners stop short of them ('visible' corners), the corner refinement
+// extrapolates to the tip ('tip', the default, as the drawn truth measures).
+TEST(TrackVideo, CornerTipsReachFurtherThanVisibleCorners) {
+  ScratchDir dir;
+  const Rendered r = Render(100, DrawStyle::kSplines, 2.0, 0.6, 30, 5);
+  const testing::ErrorStats tip = TrackRendered(r, dir.path(), true);
+  const testing::ErrorStats visible = TrackRendered(r, dir.path(), false);
+  SCOPED_TRACE("tip: " + tip.Describe() + "\nvisible: " + visible.Describe());
+  EXPECT_LE(tip.mae_width, 1.0);
+  EXPECT_LT(visible.mean_signed_width, tip.mean_signed_width - 0.5);
+  EXPECT_LT(std::abs(visible.mean_signed_width), 4.0);
+  EXPECT_NEAR(visible.mae_opening, tip.mae_opening, 0.3);  // corners alone differ
 }
 
 TEST(TrackVideo, WritesTheTrackCsvAndAnOverlayVideo) {
@@ -128,7 +148,7 @@ TEST(TrackVideo, WritesTheTrackCsvAndAnOverlayVideo) {
 
 // Known failure, kept as issue 5's open item: closed 60 px spline-drawn lips through H.264 read
 // 1.6–2.2 px narrow (the thin blurred corner tip falls under the lip score's cut-off), so
-// the clip's width error is 1.18 px against the 1 px target. Run it with
+// the clip's width error is 1.06 px against the 1 px target. Run it with
 // --gtest_also_run_disabled_tests.
 TEST(TrackVideo, DISABLED_SixtyPixelSplineMouthsMeetTheWidthTarget) {
   ScratchDir dir;

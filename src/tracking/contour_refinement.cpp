@@ -1,0 +1,403 @@
+#include "tracking/contour_refinement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace dvm::tracking::detail {
+namespace {
+
+// The columns within 12 % of the half-width of the middle, and the rows where `curve`
+// crosses them: a midpoint measured there is not bent by the curve's shape terms.
+void CentralColumns(const Patch& patch, const Geometry& g, Curve curve, std::vector<int>* columns,
+                    std::vector<double>* rows) {
+  const double reach = std::max(1.0 * patch.step, 0.12 * g.half);
+  for (int i = 0; i < patch.cols; ++i) {
+    double local_u;
+    const double v = ColumnV(g, curve, patch.U(i), &local_u);
+    if (std::abs(local_u) <= reach) {
+      columns->push_back(i);
+      rows->push_back(patch.Row(v));
+    }
+  }
+}
+
+// The mean colour of the central columns at v offset `t` (px) from curve + shift.
+cv::Vec3d ProfileColour(const Patch& patch, const std::vector<int>& columns,
+                        const std::vector<double>& rows, double t) {
+  cv::Vec3d sum(0, 0, 0);
+  for (size_t c = 0; c < columns.size(); ++c) {
+    const double r = std::clamp(rows[c] + t / patch.step, 0.0, patch.rows - 1.001);
+    const int j = static_cast<int>(r);
+    const double tau = r - j;
+    const cv::Vec3b a = patch.bgr.at<cv::Vec3b>(j, columns[c]);
+    const cv::Vec3b b = patch.bgr.at<cv::Vec3b>(std::min(j + 1, patch.rows - 1), columns[c]);
+    for (int k = 0; k < 3; ++k) sum[k] += (1.0 - tau) * a[k] + tau * b[k];
+  }
+  return sum * (1.0 / static_cast<double>(columns.size()));
+}
+
+}  // namespace
+
+// Sub-pixel v offset (rows) that best places one contour over the central columns alone.
+double RefineCentre(const Patch& patch, const Geometry& g, Curve curve, const FitOptions& options) {
+  const bool outer = curve == Curve::kUpper || curve == Curve::kLower;
+  const std::vector<float>& values = outer ? patch.s : patch.t;
+  const std::vector<double>& prefix = outer ? patch.ps : patch.pt;
+  const std::vector<float>& slope = outer ? patch.ds : patch.dt;
+  // Moving the upper boundary down loses score above it: the sign says which side is inside.
+  const double sign = (curve == Curve::kUpper || curve == Curve::kInnerUpper) ? -1.0 : 1.0;
+  std::vector<int> columns;
+  std::vector<double> rows;
+  CentralColumns(patch, g, curve, &columns, &rows);
+  if (columns.empty()) return 0.0;
+  const double edge = options.edge_weight / patch.step;
+  auto energy = [&](const Params& d) {
+    double total = 0.0;
+    for (size_t c = 0; c < columns.size(); ++c) {
+      const double r = rows[c] + d[0];
+      total += sign * Prefix(values, prefix, patch.rows, columns[c], r) * patch.step -
+               sign * edge * Sample(slope, patch.rows, columns[c], r);
+    }
+    return total;
+  };
+  Params d{};
+  Bounds bounds;
+  bounds.lo.fill(0.0);
+  bounds.hi.fill(0.0);
+  const double limit = 2.5 / patch.step;
+  bounds.lo[0] = -limit;
+  bounds.hi[0] = limit;
+  Params first{}, least{};
+  first[0] = 0.5 / patch.step;
+  least[0] = 0.005 / patch.step;
+  CoordinateSearch(energy, bounds, {0}, first, least, 60, &d);
+  return d[0];
+}
+
+
+// The scores the energies read are not affine where teeth meet a lip (the interior score
+// is the largest of a brightness and a redness term), so their zero crossing sits on the
+// lip side of the true edge and a gap with teeth measured ~1 px too tall. Colour itself
+// is affine under blur and chroma subsampling: across a blurred step from lip colour L to
+// interior colour I, the projection p = (c − L)·(I − L)/|I − L|² rises from 0 to 1 and
+// passes 1/2 at the edge whatever the blur, as long as L and I are read beyond it. So L
+// and I are read d px either side of the current edge on the central columns' mean
+// profile, the 1/2 crossing found, and the read repeated about it until it settles.
+bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* rows_shift) {
+  const double inward = curve == Curve::kInnerUpper ? 1.0 : -1.0;  // towards the interior
+  const double opening = g.inner_upper + g.inner_lower;
+  const double d = std::clamp(0.3 * opening, 1.5, 2.5);
+  std::vector<int> columns;
+  std::vector<double> rows;
+  CentralColumns(patch, g, curve, &columns, &rows);
+  if (columns.empty()) return false;
+  constexpr double kMinContrast = 24.0;  // grey levels between lip and interior
+  constexpr double kSpacing = 0.125;     // px between profile samples
+  // Start from the first edge met coming from the lip's own side: the scores may have
+  // put the contour on a later one (a tongue as red as the lip but darker, then the
+  // dark behind it, reads as lip up to the dark).
+  const double lip_px = curve == Curve::kInnerUpper ? g.upper - g.inner_upper : g.lower - g.inner_lower;
+  const double margin = std::max(1.0, 0.25 * lip_px);
+  double shift = 0.0;
+  {
+    auto contrast = [&](double e) {
+      const cv::Vec3d step = ProfileColour(patch, columns, rows, e + inward * d) -
+                             ProfileColour(patch, columns, rows, e - inward * d);
+      return std::sqrt(step.dot(step));
+    };
+    double previous = -1.0;
+    for (double k = lip_px - margin - d; k >= -d; k -= 0.25) {
+      const double e = -inward * k;  // k px from the contour towards the lip
+      const double c = contrast(e);
+      if (previous >= kMinContrast && c < previous) {
+        shift = -inward * (k + 0.25);
+        break;
+      }
+      previous = c;
+    }
+  }
+  for (int round = 0; round < 4; ++round) {
+    const cv::Vec3d lip = ProfileColour(patch, columns, rows, shift - inward * d);
+    const cv::Vec3d interior = ProfileColour(patch, columns, rows, shift + inward * d);
+    const cv::Vec3d axis = interior - lip;
+    const double norm2 = axis.dot(axis);
+    if (norm2 < kMinContrast * kMinContrast) return false;
+    double previous = 0.0, crossing = 0.0;
+    bool found = false;
+    for (double t = -d + kSpacing; t <= d + 1e-9; t += kSpacing) {
+      const double p = (ProfileColour(patch, columns, rows, shift + inward * t) - lip).dot(axis) / norm2;
+      if (p >= 0.5) {
+        const double t0 = t - kSpacing;
+        crossing = t0 + kSpacing * (0.5 - previous) / std::max(1e-9, p - previous);
+        found = true;
+        break;
+      }
+      previous = p;
+    }
+    if (!found) return false;
+    shift += inward * crossing;
+    if (std::abs(crossing) < 0.02) break;
+  }
+  const double limit = std::max(2.5, lip_px);
+  *rows_shift = std::clamp(shift, -limit, limit) / patch.step;
+  return true;
+}
+
+// A corner re-measured from the columns near it alone. Each column's "mouth mass" (the
+// integral of (s + 1)/2, s clamped to [−1, 1], over a fixed band about the corner line:
+// the mouth's thickness in px there, lips and interior alike) is preserved by blur and by
+// chroma subsampling, which both eat the thin tip of the lip contour itself. Near the
+// corner the thickness grows as k·((1−a)·d·(1 − c·d/R) + a·√(d·R)) with the distance d
+// from the tip (a = 0 a pointed corner, a = 1 an ellipse's round end; c lets the sides bow
+// over the window R); blurred by a Gaussian of σ across the tip, plus a baseline, it is
+// fitted by least squares to the columns from 6 px beyond the tip to R inside (R = 4 to
+// 6 px). side = +1 for the right corner, −1 for the left; returns the tip in the patch
+// frame (u, v), v from the columns' centroids (see the end).
+cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
+  const double tilt = g.sin_a / g.cos_a;
+  const cv::Point2d corner(g.du + side * g.half * g.cos_a, g.dv + side * g.half * g.sin_a);
+  // A short window (4 to 6 px): further in, a lip's own curvature and the inner corner
+  // bend the profile in ways the tip model does not follow, and they pull the tip in.
+  const double reach = std::clamp(0.25 * g.half, 4.0, 6.0);
+  const double inner_u = corner.x - side * reach * g.cos_a;
+  const double top_in = ColumnV(g, Curve::kUpper, inner_u, nullptr);
+  const double bottom_in = ColumnV(g, Curve::kLower, inner_u, nullptr);
+  const double line_in = corner.y - side * reach * g.sin_a;
+  const double above = line_in - top_in + 3.0, below = bottom_in - line_in + 3.0;
+  std::vector<double> d0, mass;
+  std::vector<std::vector<double>> coverage;  // per column: mouth cover (0 to 1) per row
+  const int band_above = static_cast<int>(std::ceil(above / patch.step));
+  const int band_rows = band_above + static_cast<int>(std::ceil(below / patch.step)) + 1;
+  for (int i = 0; i < patch.cols; ++i) {
+    const double u = patch.U(i);
+    const double d = side * (corner.x - u);
+    if (d < -6.0 || d > reach) continue;
+    const double line = corner.y + (u - corner.x) * tilt;
+    const double r0 = patch.Row(line - above), r1 = patch.Row(line + below);
+    double integral = Prefix(patch.m, patch.pm, patch.rows, i, r1) -
+                      Prefix(patch.m, patch.pm, patch.rows, i, r0);
+    // The fitted interior counts as mouth whatever its colour (teeth, dark, and the grey
+    // where they meet).
+    const double r_iu = std::clamp(patch.Row(ColumnV(g, Curve::kInnerUpper, u, nullptr)), r0, r1);
+    const double r_il = std::clamp(patch.Row(ColumnV(g, Curve::kInnerLower, u, nullptr)), r0, r1);
+    if (r_il > r_iu) {
+      integral += (r_il - r_iu) - (Prefix(patch.m, patch.pm, patch.rows, i, r_il) -
+                                   Prefix(patch.m, patch.pm, patch.rows, i, r_iu));
+    }
+    d0.push_back(d);
+    mass.push_back(0.5 * (integral + (r1 - r0)) * patch.step);
+    // The column's mouth cover, row by row from the corner line (for the tip's v).
+    const double r_line = patch.Row(line);
+    std::vector<double> cover(band_rows);
+    for (int t = 0; t < band_rows; ++t) {
+      const double r = r_line + (t - band_above);
+      cover[t] = (r >= r_iu && r <= r_il) ? 1.0 : 0.5 * (Sample(patch.m, patch.rows, i, r) + 1.0);
+    }
+    coverage.push_back(std::move(cover));
+  }
+  if (d0.size() < 6) return corner;
+  // The thickness profile is linear in slope and baseline: for given tip, roundness, blur
+  // and bend those two are solved in closed form, and only the four shape numbers are
+  // searched: tip and roundness first on a coarse grid (a pointed tip moved outwards is a
+  // local optimum of a plain coordinate search on a round corner), then all four by
+  // coordinate search from the best grid point.
+  enum { kTip, kRound, kSigma, kBend };
+  constexpr int kTaps = 7;
+  double tap_z[kTaps], tap_w[kTaps], tap_sum = 0.0;
+  for (int t = 0; t < kTaps; ++t) {  // Gaussian blur across the tip, ±2σ
+    tap_z[t] = -2.0 + 4.0 * t / (kTaps - 1);
+    tap_w[t] = std::exp(-0.5 * tap_z[t] * tap_z[t]);
+    tap_sum += tap_w[t];
+  }
+  const size_t n = d0.size();
+  double mass_mean = 0.0;
+  for (double m : mass) mass_mean += m;
+  mass_mean /= static_cast<double>(n);
+  std::vector<double> model(n);
+  auto energy = [&](const Params& p) {
+    double model_mean = 0.0;
+    for (size_t k = 0; k < n; ++k) {
+      double value = 0.0;
+      for (int t = 0; t < kTaps; ++t) {
+        const double d = std::max(0.0, d0[k] + p[kTip] + tap_z[t] * p[kSigma]);
+        value += tap_w[t] * ((1.0 - p[kRound]) * d * (1.0 - p[kBend] * d / reach) +
+                             p[kRound] * std::sqrt(d * reach));
+      }
+      model[k] = value / tap_sum;
+      model_mean += model[k];
+    }
+    model_mean /= static_cast<double>(n);
+    double sxy = 0.0, sxx = 0.0;
+    for (size_t k = 0; k < n; ++k) {
+      sxy += (model[k] - model_mean) * (mass[k] - mass_mean);
+      sxx += (model[k] - model_mean) * (model[k] - model_mean);
+    }
+    const double slope = std::max(0.02, sxx > 1e-12 ? sxy / sxx : 0.02);
+    const double base = std::clamp(mass_mean - slope * model_mean, -2.0, 2.0);
+    double error = 0.0;
+    for (size_t k = 0; k < n; ++k) {
+      const double residual = mass[k] - base - slope * model[k];
+      error += residual * residual;
+    }
+    return -error;
+  };
+  Bounds bounds;
+  bounds.lo.fill(0.0);
+  bounds.hi.fill(0.0);
+  bounds.lo[kTip] = -0.15 * g.half - 1.0;
+  bounds.hi[kTip] = 0.15 * g.half + 1.0;
+  {
+    // Roundness is read near what the whole contour says (the template's corner
+    // bluntness, which a round-ended mouth raises to about 0.3 and a pointed one leaves
+    // near 0): at the tip alone a round end and a pointed one further out look alike.
+    const double expected = std::clamp(3.0 * g.blunt, 0.0, 1.0);
+    bounds.lo[kRound] = std::max(0.0, expected - 0.15);
+    bounds.hi[kRound] = std::min(1.0, expected + 0.15);
+  }
+  // The blur across the tip is held near a typical camera's (lens, sensor, resampling
+  // and the column's own width): left free, it trades off against roundness and tip
+  // position, and a pointed corner then reads as a rounder one further in.
+  constexpr double kTipBlur = 0.8;
+  bounds.lo[kSigma] = 0.7;
+  bounds.hi[kSigma] = 0.9;
+  bounds.lo[kBend] = -0.5;
+  bounds.hi[kBend] = 0.5;
+  Params x{};
+  double best = kNegInf;
+  for (double tip = std::max(bounds.lo[kTip], -4.0); tip <= std::min(bounds.hi[kTip], 4.0); tip += 0.5) {
+    for (double round : {bounds.lo[kRound], 0.5 * (bounds.lo[kRound] + bounds.hi[kRound]), bounds.hi[kRound]}) {
+      Params p{};
+      p[kTip] = tip;
+      p[kRound] = round;
+      p[kSigma] = kTipBlur;
+      const double e = energy(p);
+      if (e > best) {
+        best = e;
+        x = p;
+      }
+    }
+  }
+  Params first{}, least{};
+  first[kTip] = 0.25;
+  first[kRound] = 0.15;
+  first[kSigma] = 0.1;
+  first[kBend] = 0.1;
+  least[kTip] = least[kRound] = least[kSigma] = least[kBend] = 0.005;
+  CoordinateSearch(energy, bounds, {kTip, kRound, kSigma, kBend}, first, least, 400, &x);
+  // Positive kTip moves the tip outwards (d is measured inwards from the old tip).
+  const double u = corner.x + side * x[kTip];
+  const double on_line = corner.y + (u - corner.x) * tilt;
+  // The tip's v from the centroids of the columns inside it (a mouth whose lower lip
+  // leaves the corner more steeply than its upper has its tip above the band's middle).
+  // Both lips' extents grow alike from the tip, pointed or round, so a column's centroid
+  // is off the tip by a fixed share of its thickness: fitted on the thickness, weighted
+  // by it, the line's value at zero thickness is the tip's (at most 2 px off the line).
+  // What skin scores leak into the band, row by row, is measured on the columns beyond
+  // the tip; a column's own coverage c then shows as c + (1 − c)·leak.
+  std::vector<double> leak(band_rows, 0.0);
+  int leak_n = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (d0[k] + x[kTip] >= -1.5) continue;
+    for (int t = 0; t < band_rows; ++t) leak[t] += coverage[k][t];
+    ++leak_n;
+  }
+  for (double& l : leak) l = leak_n > 0 ? std::clamp(l / leak_n, 0.0, 0.8) : 0.0;
+  double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+  for (size_t k = 0; k < n; ++k) {
+    if (mass[k] < 0.5) continue;
+    double own = 0.0, moment = 0.0;
+    for (int t = 0; t < band_rows; ++t) {
+      const double c = std::max(0.0, (coverage[k][t] - leak[t]) / (1.0 - leak[t]));
+      own += c;
+      moment += c * (t - band_above) * patch.step;
+    }
+    if (own < 0.5 / patch.step) continue;
+    const double thick = mass[k], w = mass[k];
+    const double y = moment / own;
+    sw += w;
+    sx += w * thick;
+    sy += w * y;
+    sxx += w * thick * thick;
+    sxy += w * thick * y;
+  }
+  double v = on_line;
+  const double det = sw * sxx - sx * sx;
+  if (sw > 0.0 && det > 1e-9 * sw * sw) {
+    const double intercept = (sxx * sy - sx * sxy) / det;
+    v = on_line + std::clamp(intercept, -2.0, 2.0);
+  }
+  return {u, v};
+}
+
+// The interior's dark (or bright) mass across the gap at the centre, in px: for a thin gap
+// blur spreads the darkness but keeps its integral. Measured against the lip level just
+// outside the window on each side, so lip shading near the gap does not count. *peak
+// receives the most interior-like level (0 lip, 1 interior) of the central columns' mean
+// profile in the window: see Fit for why that, not the mass, says whether lips are closed.
+double OpeningFromMass(const Patch& patch, const Geometry& g, double* peak) {
+  const double upper_lip = g.upper - g.inner_upper, lower_lip = g.lower - g.inner_lower;
+  const double guard = std::clamp(0.6 * std::min(upper_lip, lower_lip) - 1.0, 1.0, 3.0);
+  const double opening = std::max(0.0, g.inner_upper + g.inner_lower);
+  const double mid_v = 0.5 * (g.inner_lower - g.inner_upper);
+  const double reach = std::max(1.0 * patch.step, 0.12 * g.half);
+  const double band = 1.0;
+  constexpr int kProfileSteps = 32;
+  std::vector<double> profile(kProfileSteps, 0.0), level(kProfileSteps, 0.0);
+  double total = 0.0;
+  int count = 0;
+  for (int i = 0; i < patch.cols; ++i) {
+    const double u = patch.U(i);
+    const double local_u = (u - g.du) / g.cos_a;
+    if (std::abs(local_u) > reach) continue;
+    const double centre_v = g.dv + local_u * g.sin_a + mid_v * g.cos_a;
+    const double a = patch.Row(centre_v - 0.5 * opening - guard);
+    const double b = patch.Row(centre_v + 0.5 * opening + guard);
+    const double band_rows = band / patch.step;
+    auto integral = [&](double r0, double r1) {  // ∫ (t + 1)/2 over rows r0..r1, in px
+      return (0.5 * (Prefix(patch.t, patch.pt, patch.rows, i, r1) -
+                     Prefix(patch.t, patch.pt, patch.rows, i, r0)) + 0.5 * (r1 - r0)) * patch.step;
+    };
+    const double baseline =
+        (integral(a - band_rows, a) + integral(b, b + band_rows)) / (2.0 * band);
+    const double mass = integral(a, b) - baseline * (b - a) * patch.step;
+    total += mass / std::max(0.2, 1.0 - baseline);
+    for (int k = 0; k < kProfileSteps; ++k) {
+      const double r = a + (b - a) * (k + 0.5) / kProfileSteps;
+      profile[k] += 0.5 * (Sample(patch.t, patch.rows, i, r) + 1.0);
+      level[k] += baseline;
+    }
+    ++count;
+  }
+  if (count == 0) {
+    *peak = 0.0;
+    return 0.0;
+  }
+  *peak = 0.0;
+  for (int k = 0; k < kProfileSteps; ++k) {
+    const double base = level[k] / count;
+    *peak = std::max(*peak, (profile[k] / count - base) / std::max(0.2, 1.0 - base));
+  }
+  return total / count;
+}
+
+double Confidence(const Patch& patch, const Geometry& g) {
+  double inside = 0.0, outside = 0.0;
+  int count = 0;
+  const double depth = std::clamp(0.4 * std::min(g.upper, g.lower), 0.75, 2.0);
+  for (int i = 0; i < patch.cols; ++i) {
+    double local_u;
+    const double v_top = ColumnV(g, Curve::kUpper, patch.U(i), &local_u);
+    if (std::abs(local_u) > 0.7 * g.half) continue;
+    const double v_bottom = ColumnV(g, Curve::kLower, patch.U(i), nullptr);
+    outside += Sample(patch.s, patch.rows, i, patch.Row(v_top - depth)) +
+               Sample(patch.s, patch.rows, i, patch.Row(v_bottom + depth));
+    inside += Sample(patch.s, patch.rows, i, patch.Row(v_top + depth)) +
+              Sample(patch.s, patch.rows, i, patch.Row(v_bottom - depth));
+    count += 2;
+  }
+  if (count == 0) return 0.0;
+  return std::clamp((inside - outside) / count / 2.0, 0.0, 1.0);
+}
+
+}  // namespace dvm::tracking::detail

@@ -1,0 +1,31 @@
+#pragma once
+// Internal to dvm_tracking: measurements that refine a fitted template from the columns
+// near one part of it (corners, midpoints, a thin gap), and the fit's confidence.
+
+#include <opencv2/core.hpp>
+
+#include "tracking/template_fitter.h"
+#include "tracking/template_patch.h"
+
+namespace dvm::tracking::detail {
+
+// Sub-pixel v offset (rows) that best places one contour over the central columns alone.
+double RefineCentre(const Patch& patch, const Geometry& g, Curve curve, const FitOptions& options);
+
+// The v shift (rows, down positive) that puts an inner contour's midpoint on the colour
+// edge between lip and interior, found from colour alone; false when the edge has too
+// little contrast to read. See contour_refinement.cpp.
+bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* rows_shift);
+
+// A corner re-measured from the columns near it alone (side = +1 right, −1 left): the tip
+// in the patch frame (u, v). See contour_refinement.cpp for the thickness model.
+cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side);
+
+// The interior's dark (or bright) mass across the gap at the centre, in px, and in *peak
+// the most interior-like level there (0 lip, 1 interior).
+double OpeningFromMass(const Patch& patch, const Geometry& g, double* peak);
+
+// How clearly lip colour lies inside the outer contour and skin outside it, 0 to 1.
+double Confidence(const Patch& patch, const Geometry& g);
+
+}  // namespace dvm::tracking::detail
