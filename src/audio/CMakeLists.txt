@@ -5,6 +5,7 @@ add_library(dvm_audio STATIC
   audio_source.cpp
   av_audio_source.cpp
   energy_segmenter.cpp
+  syllable_splitter.cpp
   features.cpp
   segment_recording.cpp
   syllable_corpus.cpp

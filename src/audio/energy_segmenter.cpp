@@ -382,58 +382,24 @@ void MergeDown(const Placer& placer, std::vector<Span>& spans, size_t count, Seg
   }
 }
 
-// Splits at the deepest energy valleys (coarse track, which is smooth enough not to see
-// pitch periods) until `count` syllables exist; false when no valley is left.
-bool SplitUp(const Placer& placer, const FeatureTrack& track, const SegmenterOptions& options,
+// Cuts the runs into `count` syllables (syllable_splitter.h); false when there is too
+// little time for them, or far too few energy peaks: fewer than half the syllables
+// would hold a peak of min_prominence_db, so the rest would be guesses.
+bool SplitUp(const AudioClip& clip, const Placer& placer, const SegmenterOptions& options,
              std::vector<Span>& spans, size_t count, Segmentation& result) {
-  const auto& e = track.log_energy_db;
-  const auto& zcr = placer.fine().zcr_per_s;
-  const double min_piece_ms = std::max(options.min_syllable_ms, 60.0);
-  // Where a cut at coarse frame k of span s goes: the quietest tick within half a hop,
-  // and when that lies inside frication (the next syllable's s, sh, x …) back to where
-  // the frication begins, so the initial stays with its syllable.
-  auto cut_for = [&](const Span& s, size_t k) {
-    const size_t centre = placer.Tick(track.FrameTimeMs(k));
-    const size_t half = placer.Ticks(0.5 * track.hop_ms);
-    size_t cut = centre;
-    for (size_t j = centre > half ? centre - half : 0; j <= centre + half; ++j) {
-      if (j > s.on && j < s.off && placer.fine().log_energy_db[j] < placer.fine().log_energy_db[cut]) cut = j;
-    }
-    while (cut > s.on + 1 && zcr[cut] > options.voiced_zcr_per_s && zcr[cut - 1] > options.voiced_zcr_per_s) {
-      --cut;
-    }
-    return cut;
-  };
-  while (spans.size() < count) {
-    double best_score = 0.0;
-    size_t best_span = 0, best_cut = 0;
-    for (size_t i = 0; i < spans.size(); ++i) {
-      const double on_ms = placer.Time(spans[i].on), off_ms = placer.Time(spans[i].off);
-      const size_t a = track.NearestFrame(on_ms), b = track.NearestFrame(off_ms);
-      for (size_t k = a + 1; k + 1 <= b; ++k) {
-        if (!(e[k] < e[k - 1] && e[k] <= e[k + 1])) continue;
-        const double left = *std::max_element(e.begin() + static_cast<long>(a), e.begin() + static_cast<long>(k));
-        const double right = *std::max_element(e.begin() + static_cast<long>(k) + 1, e.begin() + static_cast<long>(b) + 1);
-        const double depth = std::min(left, right) - e[k];
-        if (depth < options.min_split_depth_db) continue;
-        const size_t cut = cut_for(spans[i], k);
-        const double cut_ms = placer.Time(cut);
-        const double shorter_ms = std::min(cut_ms - on_ms, off_ms - cut_ms);
-        if (shorter_ms < min_piece_ms) continue;
-        const double score = depth * std::min(1.0, shorter_ms / 100.0);
-        if (score > best_score) {
-          best_score = score;
-          best_span = i;
-          best_cut = cut;
-        }
-      }
-    }
-    if (best_score <= 0.0) return false;
-    const Span right{best_cut, spans[best_span].off};
-    spans[best_span].off = best_cut - 1;
-    spans.insert(spans.begin() + static_cast<long>(best_span) + 1, right);
-    ++result.splits;
+  const SplitContours contours = ComputeSplitContours(clip, placer.fine(), options.splitter);
+  std::vector<TickSpan> runs;
+  for (const Span& s : spans) runs.push_back({s.on, s.off});
+  const std::vector<TickSpan> syllables = SplitSpans(contours, runs, count, options.splitter);
+  if (syllables.size() != count) return false;
+  size_t peaks = 0;
+  for (const TickSpan& s : syllables) {
+    peaks += PeakProminenceDb(contours, s) >= options.splitter.min_prominence_db;
   }
+  if (2 * peaks < count) return false;
+  result.splits = static_cast<int>(count - spans.size());
+  spans.clear();
+  for (const TickSpan& s : syllables) spans.push_back({s.on, s.off});
   return true;
 }
 
@@ -477,9 +443,8 @@ bool SegmenterOptions::IsValid(std::string* why) const {
   if (!(nucleus_drop_db > 0.0 && voiced_zcr_per_s > 0.0 && nucleus_min_ms > 0.0)) {
     return fail("nucleus: drop, zero-crossing rate and duration must be positive");
   }
-  if (!(min_initial_ms >= 0.0 && min_split_depth_db >= 0.0)) {
-    return fail("min_initial_ms and min_split_depth_db must be zero or positive");
-  }
+  if (!(min_initial_ms >= 0.0)) return fail("min_initial_ms must be zero or positive");
+  if (!splitter.IsValid(why)) return false;
   return true;
 }
 
@@ -510,12 +475,12 @@ Segmentation EnergySegmenter::Segment(const AudioClip& clip,
                                 " syllables but no speech was found");
   }
   MergeDown(*placer, spans, n, result);
-  if (!SplitUp(*placer, result.features.track, options_, spans, n, result)) {
+  if (spans.size() < n && !SplitUp(clip, *placer, options_, spans, n, result)) {
     throw std::invalid_argument(
         "'" + clip.source_name + "': the transcript has " + std::to_string(n) +
         " syllables but the recording has only " + std::to_string(spans.size()) +
-        " energy peaks (" + std::to_string(result.candidates) +
-        " syllables found before splitting at energy valleys)");
+        " runs of speech (" + std::to_string(result.candidates) +
+        " syllables found) and too few energy peaks to cut them into that many");
   }
   result.syllables = Cuts(*placer, spans);
   for (size_t i = 0; i < n; ++i) {

@@ -29,8 +29,10 @@
 //    rate is below voiced_zcr_per_s. What comes before it is the initial; shorter than
 //    min_initial_ms counts as none.
 // With a transcript the count is forced: extra candidates are merged with their nearest
-// neighbour (weak short blips dropped first), missing ones are made by splitting at the
-// deepest energy valleys. Too few valleys throws std::invalid_argument naming the file.
+// neighbour (weak short blips dropped first), missing ones are made by cutting the runs
+// of speech where energy valleys, spectral change and the syllable-duration prior agree
+// best, each syllable holding its own energy peak (syllable_splitter.h). Too little time
+// or too few energy peaks throws std::invalid_argument naming the file.
 // A transcript syllable without an initial (a, e, ou, er, yi, wu …) gets none; a voiced
 // initial (m, n, l), or one where no unvoiced stretch was found, ends where the
 // smoothed energy first comes within sonorant_drop_db of the syllable's peak.
@@ -43,6 +45,7 @@
 
 #include "audio/audio_source.h"
 #include "audio/features.h"
+#include "audio/syllable_splitter.h"
 #include "model/pinyin.h"
 
 namespace dvm::audio {
@@ -66,7 +69,7 @@ struct SegmenterOptions {
   double nucleus_min_ms = 15.0;
   double min_initial_ms = 15.0;
   double sonorant_drop_db = 4.0;
-  double min_split_depth_db = 0.5;   // a valley this deep can split a syllable in two
+  SplitterOptions splitter;          // with a transcript: cutting runs of speech
   bool IsValid(std::string* why) const;
 };
 

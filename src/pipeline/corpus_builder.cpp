@@ -222,7 +222,7 @@ std::string MeasureOptions::Fingerprint() const {
                    s.detection_margin, s.boundary_smoothing_ms, s.boundary_bridge_ms,
                    s.min_syllable_ms, s.min_pause_ms, s.zcr_lookback_ms, s.zcr_threshold_per_s,
                    s.zcr_min_run_ms, s.nucleus_drop_db, s.voiced_zcr_per_s, s.nucleus_min_ms,
-                   s.min_initial_ms, s.sonorant_drop_db, s.min_split_depth_db}) {
+                   s.min_initial_ms, s.sonorant_drop_db, s.splitter.min_valley_db}) {
     f += " " + FormatOptionNumber(v);
   }
   if (use_roi) {

@@ -5,4 +5,5 @@ dvm_add_test(NAME audio
     features_test.cpp
     segment_recording_test.cpp
     syllable_corpus_test.cpp
+    syllable_splitter_test.cpp
   LIBS dvm::audio dvm::io dvm::model)

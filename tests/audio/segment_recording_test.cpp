@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "audio/syllable_corpus.h"
 #include "io/labels.h"
@@ -116,41 +119,108 @@ TEST(SegmentRecording, WaveformEnvelopeHoldsTheExtremes) {
   EXPECT_THROW(MakeWaveformEnvelope(clip, 0), std::invalid_argument);
 }
 
-// Real continuous Mandarin: exactly the transcript's count, each syllable holding a peak
-// of the energy track that stands above the noise.
-void ExpectSyllablesOnPeaks(const std::string& name, const std::string& transcript, size_t count) {
-  const std::string path = std::string(DVM_SHARED_MEDIA) + "/mandarin/" + name;
-  if (!fs::exists(path)) GTEST_SKIP() << path << " missing";
-  SegmentOptions options;
-  options.transcript = transcript;
-  const RecordingSegmentation r = SegmentRecording(path, options);
-  ASSERT_EQ(r.segmentation.syllables.size(), count);
-  const FeatureTrack& track = r.segmentation.features.track;
-  for (const SyllableCut& cut : r.segmentation.syllables) {
-    bool peak = false;
-    for (size_t k = 1; k + 1 < track.size(); ++k) {
-      const double t = track.FrameTimeMs(k);
-      if (t <= cut.start_ms || t >= cut.end_ms) continue;
-      const auto& e = track.log_energy_db;
-      peak = peak || (e[k] >= e[k - 1] && e[k] >= e[k + 1] && e[k] > r.segmentation.upper_threshold_db);
-    }
-    EXPECT_TRUE(peak) << name << ": no energy peak in " << cut.start_ms << "-" << cut.end_ms;
-    EXPECT_GE(cut.end_ms - cut.start_ms, 40.0);
+// Real continuous Mandarin against a hand-made reference alignment
+// (tests/audio/data/<name>.tsv: pinyin, start_ms, end_ms, nucleus_ms, own_peak).
+struct ReferenceSyllable {
+  std::string pinyin;
+  double start_ms = 0.0, end_ms = 0.0, nucleus_ms = 0.0;
+  bool own_peak = true;  // false: the energy has no peak of its own there (see the file)
+};
+
+std::vector<ReferenceSyllable> ReadReference(const std::string& name) {
+  const std::string path = std::string(DVM_SOURCE_DIR) + "/tests/audio/data/" + name + ".tsv";
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << path;
+  std::vector<ReferenceSyllable> syllables;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    ReferenceSyllable s;
+    std::string own;
+    fields >> s.pinyin >> s.start_ms >> s.end_ms >> s.nucleus_ms >> own;
+    EXPECT_TRUE(fields || fields.eof()) << path << ": bad line '" << line << "'";
+    s.own_peak = own != "no";
+    syllables.push_back(s);
   }
-  EXPECT_EQ(r.timeline.syllables.size(), count);
+  return syllables;
+}
+
+// The syllable's most prominent energy peak, on the 1 ms track's power averaged over
+// ±5 ms (a 20 ms window: fine enough to see the 20-30 ms dip between a fricative and its
+// vowel, which the 25 ms track fills in, smooth enough not to see pitch periods): how far
+// a local maximum stands above the lowest point on each side of it within the syllable,
+// the smaller of the two drops. 0 when the energy only rises or only falls.
+double ProminenceDb(const FeatureTrack& fine, const SyllableCut& cut) {
+  std::vector<double> e;
+  for (size_t j = 0; j < fine.size(); ++j) {
+    const double t = fine.FrameTimeMs(j);
+    if (t < cut.start_ms || t > cut.end_ms) continue;
+    double power = 0.0;
+    int n = 0;
+    for (size_t i = j >= 5 ? j - 5 : 0; i <= j + 5 && i < fine.size(); ++i, ++n) {
+      power += std::pow(10.0, fine.log_energy_db[i] / 10.0);
+    }
+    e.push_back(10.0 * std::log10(power / n));
+  }
+  double best = 0.0;
+  for (size_t p = 0; p < e.size(); ++p) {
+    const double left = *std::min_element(e.begin(), e.begin() + static_cast<long>(p) + 1);
+    const double right = *std::min_element(e.begin() + static_cast<long>(p), e.end());
+    best = std::max(best, std::min(e[p] - left, e[p] - right));
+  }
+  return best;
+}
+
+struct RealSpeechLimits {
+  double median_error_ms;  // over all starts and ends
+  double max_error_ms;
+  double min_prominence_db;  // for syllables with a peak of their own
+};
+
+void ExpectReferenceAlignment(const std::string& name, const RealSpeechLimits& limits) {
+  const std::string path = std::string(DVM_SHARED_MEDIA) + "/mandarin/" + name + ".wav";
+  if (!fs::exists(path)) GTEST_SKIP() << path << " missing";
+  const std::vector<ReferenceSyllable> reference = ReadReference(name);
+  ASSERT_FALSE(reference.empty());
+  SegmentOptions options;
+  for (const ReferenceSyllable& s : reference) options.transcript += s.pinyin + " ";
+  const RecordingSegmentation r = SegmentRecording(path, options);
+  const std::vector<SyllableCut>& cuts = r.segmentation.syllables;
+  ASSERT_EQ(cuts.size(), reference.size());
+  EXPECT_LT(r.segmentation.candidates, reference.size());  // the transcript had to split
+  std::vector<double> errors;
+  for (size_t i = 0; i < cuts.size(); ++i) {
+    const ReferenceSyllable& ref = reference[i];
+    const SyllableCut& cut = cuts[i];
+    EXPECT_LT(cut.start_ms, ref.nucleus_ms) << name << " " << ref.pinyin << " #" << i;
+    EXPECT_GT(cut.end_ms, ref.nucleus_ms) << name << " " << ref.pinyin << " #" << i;
+    errors.push_back(std::fabs(cut.start_ms - ref.start_ms));
+    errors.push_back(std::fabs(cut.end_ms - ref.end_ms));
+    const double prominence = ProminenceDb(r.segmentation.features.fine, cut);
+    if (ref.own_peak) {
+      EXPECT_GE(prominence, limits.min_prominence_db)
+          << name << " " << ref.pinyin << " #" << i << " " << cut.start_ms << "-" << cut.end_ms;
+    }
+  }
+  std::sort(errors.begin(), errors.end());
+  const double median = 0.5 * (errors[errors.size() / 2] + errors[(errors.size() - 1) / 2]);
+  EXPECT_LE(median, limits.median_error_ms) << name;
+  EXPECT_LE(errors.back(), limits.max_error_ms) << name;
+  EXPECT_EQ(r.timeline.syllables.size(), reference.size());
   model::ValidateTimeline(r.timeline);
 }
 
+// Limits: measured 18 / 69 ms (median / worst; the worst are run edges before pauses,
+// placed by the detector where the reference is itself good to ±30 ms) and ≥ 4.5 dB.
 TEST(SegmentRecording, AishellSentenceHasItsTwelveSyllables) {
-  ExpectSyllablesOnPeaks("aishell-BAC009S0724W0121.wav",
-                         "guang3 zhou1 shi4 fang2 di4 chan3 zhong1 jie4 xie2 hui4 fen1 xi1", 12);
+  ExpectReferenceAlignment("aishell-BAC009S0724W0121", {25.0, 80.0, 3.0});
 }
 
+// Measured 8 / 48 ms (the worst: zhong4|yao4, where only the duration prior knows the
+// cut) and ≥ 3.7 dB for the 18 syllables with a peak of their own.
 TEST(SegmentRecording, PaddleSpeechSentenceHasItsTwentySyllables) {
-  ExpectSyllablesOnPeaks("paddlespeech_zh.wav",
-                         "wo3 ren4 wei2 pao3 bu4 zui4 zhong4 yao4 de5 jiu4 shi4 gei3 wo3 dai4 "
-                         "lai2 le5 shen1 ti3 jian4 kang1",
-                         20);
+  ExpectReferenceAlignment("paddlespeech_zh", {15.0, 60.0, 3.0});
 }
 
 TEST(SegmentCommand, ExitCodesFollowTheContract) {
