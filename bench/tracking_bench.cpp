@@ -9,7 +9,9 @@
 // (decode + track + CSV write, one decoding thread) in the same run, best of 3 each.
 // Live: a GRID clip fed into a FIFO by `ffmpeg -re` as y4m, tracked in live mode: work per
 // frame and drops. Memory: peak RSS after a 3 s clip and after the same clip looped 40×.
-// With no option all parts run.
+// With no option all parts run. For looking closer at the renders table:
+// DVM_BENCH_DUMP=1 prints every rendered frame's truth and track, DVM_BENCH_RENDER_MW0=N
+// keeps only the cases of that mouth size.
 
 #include <sys/resource.h>
 #include <sys/stat.h>
