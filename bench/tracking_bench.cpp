@@ -10,8 +10,9 @@
 // Live: a GRID clip fed into a FIFO by `ffmpeg -re` as y4m, tracked in live mode: work per
 // frame and drops. Memory: peak RSS after a 3 s clip and after the same clip looped 40×.
 // With no option all parts run. For looking closer at the renders table:
-// DVM_BENCH_DUMP=1 prints every rendered frame's truth and track, DVM_BENCH_RENDER_MW0=N
-// keeps only the cases of that mouth size.
+// DVM_BENCH_DUMP=1 prints every rendered frame's truth and track (DVM_BENCH_DUMP=DIR also
+// keeps the last video and its overlay there), DVM_BENCH_RENDER_MW0=N keeps only the
+// cases of that mouth size.
 
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -171,10 +172,13 @@ ErrorStats RunRendered(const fs::path& dir, const RenderCase& c, unsigned seed, 
     truth.push_back(drawn);
     images.push_back(cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()).clone());
   }
-  const std::string video = (dir / "rendered.mp4").string();
+  const char* dump = std::getenv("DVM_BENCH_DUMP");
+  const fs::path keep = dump != nullptr && fs::is_directory(dump) ? fs::path(dump) : dir;
+  const std::string video = (keep / "rendered.mp4").string();
   dvm::testing::WriteVideo(video, images, 23);
   dvm::tracking::TrackVideoOptions options;
   options.input = video;
+  if (keep != dir) options.overlay_path = (keep / "rendered_overlay.mp4").string();
   if (!c.photo) {
     const double w = c.mw0_px;
     options.use_roi = true;
@@ -182,7 +186,7 @@ ErrorStats RunRendered(const fs::path& dir, const RenderCase& c, unsigned seed, 
                    static_cast<int>(1.7 * w), static_cast<int>(1.2 * w)};
   }
   const auto tracked = Tracked(dvm::tracking::TrackVideo(options).track);
-  if (std::getenv("DVM_BENCH_DUMP") != nullptr) {
+  if (dump != nullptr) {
     for (size_t k = 0; k < truth.size() && k < tracked.size(); ++k) {
       std::printf("%4zu  %6.2f %6.2f  %6.2f %6.2f  %6.2f %6.2f  %6.2f %6.2f\n", k, truth[k].width_px,
                   tracked[k].width_px, truth[k].opening_px, tracked[k].opening_px, truth[k].upper_px,

@@ -94,27 +94,35 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
   if (columns.empty()) return false;
   constexpr double kMinContrast = 24.0;  // grey levels between lip and interior
   constexpr double kSpacing = 0.125;     // px between profile samples
-  // Start from the first edge met coming from the lip's own side: the scores may have
-  // put the contour on a later one (a tongue as red as the lip but darker, then the
-  // dark behind it, reads as lip up to the dark).
+  // Start from the first step met coming from the lip's own side: the scores may have
+  // put the contour on a later one (a tongue as red as the lower lip but darker, then the
+  // dark behind it, reads as lip up to the dark). A step, not the lips' own shading, which
+  // darkens them towards the gap as a broad ramp: above the gap, where the upper teeth or
+  // the dark meet the lip, the step must also be at least 0.4 of the strongest one there;
+  // below it a tongue may meet the lip with far less contrast than the dark behind it.
   const double lip_px = curve == Curve::kInnerUpper ? g.upper - g.inner_upper : g.lower - g.inner_lower;
   const double margin = std::max(1.0, 0.25 * lip_px);
   double shift = 0.0;
   {
+    constexpr double kHalfWindowPx = 1.25;  // a blurred step's width, not a ramp's
+    constexpr double kScanPx = 0.25;
     auto contrast = [&](double e) {
-      const cv::Vec3d step = ProfileColour(patch, columns, rows, e + inward * d) -
-                             ProfileColour(patch, columns, rows, e - inward * d);
+      const cv::Vec3d step = ProfileColour(patch, columns, rows, e + inward * kHalfWindowPx) -
+                             ProfileColour(patch, columns, rows, e - inward * kHalfWindowPx);
       return std::sqrt(step.dot(step));
     };
-    double previous = -1.0;
-    for (double k = lip_px - margin - d; k >= -d; k -= 0.25) {
-      const double e = -inward * k;  // k px from the contour towards the lip
-      const double c = contrast(e);
-      if (previous >= kMinContrast && c < previous) {
-        shift = -inward * (k + 0.25);
+    std::vector<double> ks, cs;  // k px from the contour towards the lip, and the contrast there
+    for (double k = lip_px - margin - kHalfWindowPx; k >= -d; k -= kScanPx) {
+      ks.push_back(k);
+      cs.push_back(contrast(-inward * k));
+    }
+    const double strongest = cs.empty() ? 0.0 : *std::max_element(cs.begin(), cs.end());
+    const double least = std::max(kMinContrast, curve == Curve::kInnerUpper ? 0.4 * strongest : 0.0);
+    for (size_t n = 1; n < cs.size(); ++n) {
+      if (cs[n - 1] >= least && cs[n] < cs[n - 1]) {
+        shift = -inward * ks[n - 1];
         break;
       }
-      previous = c;
     }
   }
   for (int round = 0; round < 4; ++round) {

@@ -25,7 +25,7 @@ constexpr double kMaxLowerShare = 1.6;
 constexpr double kClearGapPx = 5.0;
 // Below kSmallOpeningPx, lips are open only where the gap's middle is at least this far
 // from lip to interior (see the closed-lips test in Fit).
-constexpr double kOpenGapPeak = 0.5;
+constexpr double kOpenGapPeak = 0.62;
 
 // Tries one quantity at evenly spaced values in [lo, hi] (set through `assign`) and keeps
 // the best, when better: the coordinate search alone would stop at the first ridge (a
