@@ -105,6 +105,7 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
   double shift = 0.0;
   {
     constexpr double kHalfWindowPx = 1.25;  // a blurred step's width, not a ramp's
+    constexpr double kUpperStepShare = 0.4;
     constexpr double kScanPx = 0.25;
     auto contrast = [&](double e) {
       const cv::Vec3d step = ProfileColour(patch, columns, rows, e + inward * kHalfWindowPx) -
@@ -117,9 +118,11 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
       cs.push_back(contrast(-inward * k));
     }
     const double strongest = cs.empty() ? 0.0 : *std::max_element(cs.begin(), cs.end());
-    const double least = std::max(kMinContrast, curve == Curve::kInnerUpper ? 0.4 * strongest : 0.0);
-    for (size_t n = 1; n < cs.size(); ++n) {
-      if (cs[n - 1] >= least && cs[n] < cs[n - 1]) {
+    const double least = std::max(kMinContrast, curve == Curve::kInnerUpper ? kUpperStepShare * strongest : 0.0);
+    // A local maximum within the scan: rising to it and falling after (a step just beyond
+    // the scan's lip-side end, the blurred outer edge, only falls).
+    for (size_t n = 2; n < cs.size(); ++n) {
+      if (cs[n - 1] >= least && cs[n] < cs[n - 1] && cs[n - 1] > cs[n - 2]) {
         shift = -inward * ks[n - 1];
         break;
       }
