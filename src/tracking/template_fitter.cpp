@@ -80,12 +80,7 @@ class Energy {
       const size_t c = static_cast<size_t>(i - first);
       const double coverage = std::clamp((g.half - std::abs(local_u_[c])) / step + 0.5, 0.0, 1.0);
       if (coverage <= 0.0) continue;
-      const double r_top = rows_a_[c], r_bottom = rows_b_[c];
-      const double region = Prefix(patch_.s, patch_.ps, patch_.rows, i, r_bottom) -
-                            Prefix(patch_.s, patch_.ps, patch_.rows, i, r_top);
-      const double edges = Sample(patch_.ds, patch_.rows, i, r_top) -
-                           Sample(patch_.ds, patch_.rows, i, r_bottom);
-      total += coverage * step * (region * step + edge * edges);
+      total += coverage * Band(patch_.s, patch_.ps, patch_.ds, i, rows_a_[c], rows_b_[c], edge);
     }
     return total - Prior(x, 0, kInnerMid);
   }
@@ -122,16 +117,24 @@ class Energy {
       const double r_top = std::max(rows_a_[c], top_[static_cast<size_t>(i)] + lip);
       const double r_bottom = std::min(rows_b_[c], bottom_[static_cast<size_t>(i)] - lip);
       if (r_bottom <= r_top) continue;
-      const double region = Prefix(patch_.t, patch_.pt, patch_.rows, i, r_bottom) -
-                            Prefix(patch_.t, patch_.pt, patch_.rows, i, r_top);
-      const double edges = Sample(patch_.dt, patch_.rows, i, r_top) -
-                           Sample(patch_.dt, patch_.rows, i, r_bottom);
-      total += coverage * step * (region * step + edge * edges);
+      total += coverage * Band(patch_.t, patch_.pt, patch_.dt, i, r_top, r_bottom, edge);
     }
     return total - Prior(x, kInnerMid, kParamCount);
   }
 
  private:
+  // One column's share of an energy: a score map's integral between two rows (px²) plus
+  // `edge` times its slope at the top minus that at the bottom, times the column's width.
+  double Band(const std::vector<float>& values, const std::vector<double>& prefix,
+              const std::vector<float>& slope, int column, double r_top, double r_bottom,
+              double edge) const {
+    const double step = patch_.step;
+    const double region = Prefix(values, prefix, patch_.rows, column, r_bottom) -
+                          Prefix(values, prefix, patch_.rows, column, r_top);
+    const double edges = Sample(slope, patch_.rows, column, r_top) - Sample(slope, patch_.rows, column, r_bottom);
+    return step * (region * step + edge * edges);
+  }
+
   double Prior(const Params& x, int from, int to) const {
     double penalty = 0.0;
     // Shape terms are also held weakly towards the plain parabola.
