@@ -1,7 +1,7 @@
 # Learning the DB-DVM parameters: staged Ceres fitting (and the paper's gradient descent),
 # evaluation of a model against tracked curves. The only module that includes Ceres.
 find_package(Ceres REQUIRED)
-add_library(dvm_fit STATIC
+dvm_add_library(NAME fit SOURCES
   compiled_corpus.cpp
   fit_problem.cpp
   gradient_descent.cpp
@@ -10,11 +10,8 @@ add_library(dvm_fit STATIC
   recording.cpp
   staged_fitter.cpp
 )
-add_library(dvm::fit ALIAS dvm_fit)
-target_include_directories(dvm_fit PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # fit_problem.h and curve_cost.h show Ceres types.
 target_link_libraries(dvm_fit PUBLIC dvm::model dvm::io Ceres::ceres)
-dvm_target_defaults(dvm_fit)
 # Under AddressSanitizer Eigen stops trusting malloc's 16-byte alignment (Eigen/src/Core/
 # util/Memory.h) and frees through its own aligned allocator, while the (unsanitized)
 # Ceres library allocates with plain malloc: Eigen objects made in Ceres and freed here
