@@ -9,6 +9,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kProfileBins = 256;
+// The shadow band between the lower lip's inner edge and the tongue: a share of the gap
+// (the tongue drops further behind the teeth as the jaw opens) plus a share of the width.
+constexpr double kTongueSetback = 0.15;
+constexpr double kTongueSetbackWidth = 0.01;
 
 struct Bounds {
   int x0, y0, width, height;
@@ -139,10 +143,15 @@ void MouthPainter::Paint(const MouthOutline& outline, const MouthStyle& style,
       }
       const double w_interior = ci - ct;
       if (w_interior > 0.0) {
-        // From the tongue at the lower lip to darkness under the upper lip.
+        // From the tongue near the lower lip to darkness under the upper lip. The tongue
+        // lies behind the lower incisors, so a band of the cavity's shadow separates it
+        // from the lip: without it the tongue met the lip's shaded inner edge in the same
+        // colour, and that edge could not be seen.
         const double gap = std::max(1e-6, p.inner_upper - p.inner_lower);
         const double rise = std::clamp((y - p.inner_lower) / gap, 0.0, 1.0);
-        const double tongue = std::max(0.0, 1.0 - rise / 0.45) * (1.0 - u2);
+        const double band = kTongueSetback * gap + kTongueSetbackWidth * outline.drawn.width_px;
+        const double behind = std::clamp((y - p.inner_lower) / band, 0.0, 1.0);
+        const double tongue = std::max(0.0, 1.0 - rise / 0.45) * (1.0 - u2) * behind;
         const double dark = w_interior * (0.75 + 0.25 * (1.0 - rise));
         const Bgr& I = colours.interior;
         const Bgr& T = colours.tongue;

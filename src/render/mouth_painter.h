@@ -1,8 +1,9 @@
 #pragma once
 // Paints a mouth outline into a BGR frame: lips (shaded, darker toward the seam and the
 // corners, a highlight on the lower lip), the dark interior with a tongue toward the lower
-// lip, and the upper teeth, each weighted by its exact area coverage (CoverageRaster), so
-// edges are anti-aliased at sub-pixel precision and the drawn edges are the outline's.
+// lip (behind a band of shadow, so the lip's inner edge stays visible), and the upper
+// teeth, each weighted by its exact area coverage (CoverageRaster), so edges are
+// anti-aliased at sub-pixel precision and the drawn edges are the outline's.
 //
 // The regions nest (teeth ⊂ opening ⊂ outer lips), so a pixel is the mix
 //   skin · (1 − c_outer) + lip · (c_outer − c_inner) + interior · (c_inner − c_teeth)

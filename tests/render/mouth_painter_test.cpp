@@ -78,6 +78,28 @@ TEST(MouthPainter, OpenMouthIsDarkInsideWithTeethUnderTheUpperLip) {
   EXPECT_EQ(Pixel(f, 5, 5)[2], 200);
 }
 
+// Every contour of a render must be visible in its pixels, or no tracker can be judged
+// against it: the tongue lies behind a band of shadow, so the lower lip's inner edge is a
+// step from the lip's shaded seam to the dark, not a tongue of the seam's own colour.
+TEST(MouthPainter, LowerLipsInnerEdgeIsAStepToTheDark) {
+  for (double opening : {8.0, 20.0, 36.0}) {
+    media::VideoFrame f = SkinFrame(200, 140);
+    const MouthStyle style = Symmetric();
+    const MouthOutline o = BuildMouthOutline({120.0, opening, 18.0 + 0.5 * opening, 22.0 + 0.5 * opening},
+                                             {100.0, 60.0, 0.0}, style);
+    MouthPainter painter;
+    painter.Paint(o, style, MouthColours{}, &f);
+    const double edge = 60.0 + o.inner_lower_mid_px;
+    auto brightness = [&](double y) {
+      const uint8_t* p = Pixel(f, 100, static_cast<int>(std::lround(y)));
+      return p[0] + p[1] + p[2];
+    };
+    const int lip = brightness(edge + 1.0);       // the lip's seam, just below the edge
+    const int interior = brightness(edge - 1.0);  // just above it, inside the mouth
+    EXPECT_LT(interior, 0.7 * lip) << "opening " << opening;
+  }
+}
+
 TEST(MouthPainter, MouthPartlyOutsideTheFrameIsClipped) {
   media::VideoFrame f = SkinFrame(64, 48);
   const MouthStyle style = Symmetric();
