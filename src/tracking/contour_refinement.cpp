@@ -107,6 +107,7 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
     constexpr double kHalfWindowPx = 1.25;  // a blurred step's width, not a ramp's
     constexpr double kUpperStepShare = 0.4;
     constexpr double kScanPx = 0.25;
+    constexpr double kOwnStepDip = 0.3;
     auto contrast = [&](double e) {
       const cv::Vec3d step = ProfileColour(patch, columns, rows, e + inward * kHalfWindowPx) -
                              ProfileColour(patch, columns, rows, e - inward * kHalfWindowPx);
@@ -120,9 +121,18 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
     const double strongest = cs.empty() ? 0.0 : *std::max_element(cs.begin(), cs.end());
     const double least = std::max(kMinContrast, curve == Curve::kInnerUpper ? kUpperStepShare * strongest : 0.0);
     // A local maximum within the scan: rising to it and falling after (a step just beyond
-    // the scan's lip-side end, the blurred outer edge, only falls).
+    // the scan's lip-side end, the blurred outer edge, only falls). And a step of its own:
+    // before the contrast climbs above it again it must fall by kOwnStepDip of itself
+    // (noise makes local maxima on a lip's shading ramp that runs into the real edge).
+    auto own_step = [&](size_t peak) {
+      for (size_t m = peak + 1; m < cs.size(); ++m) {
+        if (cs[m] <= (1.0 - kOwnStepDip) * cs[peak]) return true;
+        if (cs[m] > cs[peak]) return false;
+      }
+      return true;
+    };
     for (size_t n = 2; n < cs.size(); ++n) {
-      if (cs[n - 1] >= least && cs[n] < cs[n - 1] && cs[n - 1] > cs[n - 2]) {
+      if (cs[n - 1] >= least && cs[n] < cs[n - 1] && cs[n - 1] > cs[n - 2] && own_step(n - 1)) {
         shift = -inward * ks[n - 1];
         break;
       }

@@ -12,6 +12,10 @@ namespace {
 
 // Fits from the blob's rough box: colours from the blob, then from each fit.
 constexpr int kStartRounds = 3;
+// A start below this confidence may have taken one lip for the mouth: the blob grown
+// through less red lip pixels (MouthFinder::FindMouth's `grow`) is tried too, and the
+// more confident start kept.
+constexpr double kSureStartConfidence = 0.5;
 
 }  // namespace
 
@@ -60,9 +64,9 @@ bool LipTracker::Start(const cv::Mat& bgr) {
   // between the lips contrasts with skin more than a pale lower lip does.)
   FitResult best;
   LipColourModel best_colours;
-  for (const MouthStart& start : candidates) {
+  auto try_start = [&](const MouthStart& start) {
     LipColourModel colours;
-    if (!colours.Learn(start.samples, 1.0)) continue;
+    if (!colours.Learn(start.samples, 1.0)) return;
     LipTemplate lips = start.lips;
     FitResult fit;
     for (int round = 0; round < kStartRounds; ++round) {
@@ -75,7 +79,13 @@ bool LipTracker::Start(const cv::Mat& bgr) {
       best = fit;
       best_colours = colours;
     }
+  };
+  for (const MouthStart& start : candidates) {
+    try_start(start);
     if (best.confidence >= options_.start_confidence) break;
+  }
+  if (best.confidence < kSureStartConfidence) {
+    if (std::optional<MouthStart> grown = MouthFinder::FindMouth(bgr, region, /*grow=*/true)) try_start(*grown);
   }
   if (best.confidence < options_.start_confidence) return false;
   colours_ = best_colours;

@@ -11,6 +11,10 @@
 namespace dvm::tracking {
 namespace {
 
+// Lip pixels need half the way from the skin's pseudo-hue to the reddest few per cent's
+// to seed the mouth blob, and this share of it to join a grown one (see FindMouth).
+constexpr float kWeakLipShare = 0.25f;
+
 cv::Mat PseudoHue(const cv::Mat& bgr) {
   cv::Mat hue(bgr.size(), CV_32F);
   for (int y = 0; y < bgr.rows; ++y) {
@@ -81,7 +85,7 @@ cv::Rect MouthFinder::MouthRegion(const cv::Rect& face, const cv::Size& frame) {
   return region & cv::Rect(0, 0, frame.width, frame.height);
 }
 
-std::optional<MouthStart> MouthFinder::FindMouth(const cv::Mat& bgr, const cv::Rect& wanted) {
+std::optional<MouthStart> MouthFinder::FindMouth(const cv::Mat& bgr, const cv::Rect& wanted, bool grow) {
   CV_Assert(bgr.type() == CV_8UC3);
   const cv::Rect region = wanted & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (region.width < 8 || region.height < 6) return std::nullopt;
@@ -132,6 +136,38 @@ std::optional<MouthStart> MouthFinder::FindMouth(const cv::Mat& bgr, const cv::R
       box |= other;
       blob |= labels == k;
     }
+  }
+  // Hysteresis (as Canny's edges): lip pixels less red than the threshold join the blob
+  // when they touch it, within its columns. An upper lip in shadow, or one paler than the
+  // lower, otherwise falls out of a blob set by the reddest few per cent, and a start
+  // from the lower lip alone converges to a mouth without its upper lip. (Not always:
+  // on real faces the grown blob can take in reddish skin by the lips.)
+  if (grow) {
+    cv::Mat weak = (hue > skin + kWeakLipShare * (lip - skin)) & (luma > dark);
+    weak.colRange(0, box.x).setTo(0);
+    weak.colRange(box.x + box.width, weak.cols).setTo(0);
+    cv::Mat weak_labels;
+    const int weak_count = cv::connectedComponents(weak, weak_labels, 8, CV_32S);
+    // Touching across the closed lips' seam too, which is darker than any lip.
+    cv::Mat reach;
+    const int seam = std::max(3, static_cast<int>(0.1 * box.width) | 1);
+    cv::dilate(blob, reach, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, seam)));
+    std::vector<uint8_t> touches(static_cast<size_t>(weak_count), 0);
+    for (int y = 0; y < blob.rows; ++y) {
+      const uint8_t* b = reach.ptr<uint8_t>(y);
+      const int* l = weak_labels.ptr<int>(y);
+      for (int x = 0; x < blob.cols; ++x) {
+        if (b[x] != 0 && l[x] > 0) touches[static_cast<size_t>(l[x])] = 1;
+      }
+    }
+    for (int y = 0; y < blob.rows; ++y) {
+      uint8_t* b = blob.ptr<uint8_t>(y);
+      const int* l = weak_labels.ptr<int>(y);
+      for (int x = 0; x < blob.cols; ++x) {
+        if (l[x] > 0 && touches[static_cast<size_t>(l[x])] != 0) b[x] = 255;
+      }
+    }
+    box = cv::boundingRect(blob);
   }
   const int bx = box.x, by = box.y, bw = box.width, bh = box.height;
 

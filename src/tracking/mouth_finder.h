@@ -37,8 +37,10 @@ class MouthFinder {
   std::optional<cv::Rect> FindFace(const cv::Mat& gray);
   // The part of a face box where the mouth lies.
   static cv::Rect MouthRegion(const cv::Rect& face, const cv::Size& frame);
-  // The mouth inside `region` of a BGR frame, if a lip blob is found there.
-  static std::optional<MouthStart> FindMouth(const cv::Mat& bgr, const cv::Rect& region);
+  // The mouth inside `region` of a BGR frame, if a lip blob is found there. The blob is
+  // seeded by the region's reddest pixels; with `grow`, less red lip pixels that touch it
+  // join it (hysteresis), for an upper lip in shadow that the seed leaves out.
+  static std::optional<MouthStart> FindMouth(const cv::Mat& bgr, const cv::Rect& region, bool grow = false);
   // Where a frontal face's mouth usually is, for lips too pale or dark to stand out by
   // hue: the template placed by the face's proportions, the pixels inside it as lips and
   // a ring around it as skin (the fit and colour learning take it from there).

@@ -98,7 +98,7 @@ class Energy {
     const Geometry g = FromParams(x);
     if (g.inner_half > g.half || g.inner_half < 1.0) return kNegInf;
     // The inner midpoints stay inside the outer ones (lips at least kMinLipPx thick).
-    if (g.inner_upper > g.upper - MinLip(g.upper) || g.inner_lower > g.lower - MinLip(g.lower)) return kNegInf;
+    if (g.inner_upper > g.upper - MinLip(g.upper, g.half) || g.inner_lower > g.lower - MinLip(g.lower, g.half)) return kNegInf;
     double total = 0.0;
     const double step = patch_.step;
     const double edge = options_.edge_weight / step;
@@ -248,8 +248,8 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     {
       // Bring the inner midpoints inside the outer ones the outer search settled on.
       Geometry g = FromParams(x);
-      const double inner_upper = std::min(g.inner_upper, g.upper - MinLip(g.upper) - 0.01);
-      const double inner_lower = std::min(g.inner_lower, g.lower - MinLip(g.lower) - 0.01);
+      const double inner_upper = std::min(g.inner_upper, g.upper - MinLip(g.upper, g.half) - 0.01);
+      const double inner_lower = std::min(g.inner_lower, g.lower - MinLip(g.lower, g.half) - 0.01);
       x[kOpening] = std::max(0.0, inner_upper + inner_lower);
       x[kInnerMid] = 0.5 * (inner_lower - inner_upper);
       x[kInnerHalf] = std::clamp(x[kInnerHalf], 0.3 * g.half, g.half);
@@ -260,14 +260,14 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
         (*p)[kInnerMid] = 0.5 * (h - upper);
       };
       result.energy_evaluations +=
-          Scan(inner_energy, set_lower, -g.inner_upper, g.lower - MinLip(g.lower), spacing, &x);
+          Scan(inner_energy, set_lower, -g.inner_upper, g.lower - MinLip(g.lower, g.half), spacing, &x);
       const Geometry h = FromParams(x);
       auto set_upper = [lower = h.inner_lower](double u, Params* p) {
         (*p)[kOpening] = std::max(0.0, u + lower);
         (*p)[kInnerMid] = 0.5 * (lower - u);
       };
       result.energy_evaluations +=
-          Scan(inner_energy, set_upper, -h.inner_lower, h.upper - MinLip(h.upper), spacing, &x);
+          Scan(inner_energy, set_upper, -h.inner_lower, h.upper - MinLip(h.upper, h.half), spacing, &x);
     }
     result.energy_evaluations +=
         CoordinateSearch(inner_energy, MakeBounds(x), inner, first, least, 160, &x);
@@ -314,8 +314,8 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     };
     const double inner_upper = g.inner_upper - shift(Curve::kInnerUpper) * patch.step * g.cos_a;
     const double inner_lower = g.inner_lower + shift(Curve::kInnerLower) * patch.step * g.cos_a;
-    current.inner_upper_px = std::min(inner_upper, current.outer_upper_px - MinLip(current.outer_upper_px));
-    current.inner_lower_px = std::min(inner_lower, current.outer_lower_px - MinLip(current.outer_lower_px));
+    current.inner_upper_px = std::min(inner_upper, current.outer_upper_px - MinLip(current.outer_upper_px, current.half_width_px));
+    current.inner_lower_px = std::min(inner_lower, current.outer_lower_px - MinLip(current.outer_lower_px, current.half_width_px));
   } else {
     double peak = 0.0;
     const double mass = OpeningFromMass(patch, g, &peak);

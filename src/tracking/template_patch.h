@@ -32,11 +32,16 @@ using Params = std::array<double, kParamCount>;
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 constexpr double kMinHeightPx = 0.5;
 constexpr double kMinLipPx = 0.5;
-// A lip is at least this share of its outer height thick at the middle: the inner
-// contour may not swallow a lip that is darker than the other (a thin dark upper lip).
+// A lip is at least this share of its outer height thick at the middle, so the inner
+// contour may not swallow a lip that is darker than the other (a thin dark upper lip) —
+// but need not be thicker than this share of the half-width: a wide-open jaw stretches
+// the lower lip to ~0.1 of its outer height (a 60 px mouth's "a": 3.5 px of 25).
 constexpr double kMinLipShare = 0.2;
+constexpr double kMinLipHalfWidthShare = 0.08;
 
-inline double MinLip(double height) { return std::max(kMinLipPx, kMinLipShare * height); }
+inline double MinLip(double height, double half_width) {
+  return std::max(kMinLipPx, std::min(kMinLipShare * height, kMinLipHalfWidthShare * half_width));
+}
 constexpr double kSmallOpeningPx = 3.0;
 
 // The aligned patch: pixel (i, j) has its centre at u = (i − ci)·step, v = (j − cj)·step in

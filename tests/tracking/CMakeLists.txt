@@ -1,5 +1,6 @@
 # Tracker tests: drawn mouths with known truth (drawn_mouth.cpp, shared with the bench),
-# the frame sources (file, damaged file, pipe, live FIFO), and GRID when present.
+# the frame sources (file, damaged file, pipe, live FIFO), GRID when present, and the
+# tracker on `dvm render`'s own faces.
 if(TARGET dvm::tracking)
   dvm_add_test(NAME tracking
     SOURCES drawn_mouth.cpp lip_template_test.cpp template_fitter_test.cpp template_patch_test.cpp
@@ -7,4 +8,9 @@ if(TARGET dvm::tracking)
             video_reader_test.cpp
     LIBS dvm::tracking dvm::media dvm::io)
   target_include_directories(tracking_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  # The tracker on `dvm render`'s faces (start, wide-open mouths), when the renderer is built.
+  if(TARGET dvm::render)
+    target_sources(tracking_tests PRIVATE rendered_mouth_test.cpp)
+    target_link_libraries(tracking_tests PRIVATE dvm::render)
+  endif()
 endif()
