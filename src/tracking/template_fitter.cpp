@@ -98,7 +98,9 @@ class Energy {
     const Geometry g = FromParams(x);
     if (g.inner_half > g.half || g.inner_half < 1.0) return kNegInf;
     // The inner midpoints stay inside the outer ones (lips at least kMinLipPx thick).
-    if (g.inner_upper > g.upper - MinLip(g.upper, g.half) || g.inner_lower > g.lower - MinLip(g.lower, g.half)) return kNegInf;
+    if (g.inner_upper > g.upper - MinLip(g.upper, g.half) || g.inner_lower > g.lower - MinLip(g.lower, g.half)) {
+      return kNegInf;
+    }
     double total = 0.0;
     const double step = patch_.step;
     const double edge = options_.edge_weight / step;
@@ -314,8 +316,9 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     };
     const double inner_upper = g.inner_upper - shift(Curve::kInnerUpper) * patch.step * g.cos_a;
     const double inner_lower = g.inner_lower + shift(Curve::kInnerLower) * patch.step * g.cos_a;
-    current.inner_upper_px = std::min(inner_upper, current.outer_upper_px - MinLip(current.outer_upper_px, current.half_width_px));
-    current.inner_lower_px = std::min(inner_lower, current.outer_lower_px - MinLip(current.outer_lower_px, current.half_width_px));
+    const double half = current.half_width_px;
+    current.inner_upper_px = std::min(inner_upper, current.outer_upper_px - MinLip(current.outer_upper_px, half));
+    current.inner_lower_px = std::min(inner_lower, current.outer_lower_px - MinLip(current.outer_lower_px, half));
   } else {
     double peak = 0.0;
     const double mass = OpeningFromMass(patch, g, &peak);
