@@ -175,7 +175,8 @@ double ProminenceDb(const FeatureTrack& fine, const SyllableCut& cut) {
 struct RealSpeechLimits {
   double median_error_ms;  // over all starts and ends
   double max_error_ms;
-  double min_prominence_db;  // for syllables with a peak of their own
+  double min_prominence_db;       // for syllables with a peak of their own
+  double min_weak_prominence_db;  // for those without (the reference's own_peak = no)
 };
 
 void ExpectReferenceAlignment(const std::string& name, const RealSpeechLimits& limits) {
@@ -201,6 +202,11 @@ void ExpectReferenceAlignment(const std::string& name, const RealSpeechLimits& l
     if (ref.own_peak) {
       EXPECT_GE(prominence, limits.min_prominence_db)
           << name << " " << ref.pinyin << " #" << i << " " << cut.start_ms << "-" << cut.end_ms;
+    } else {
+      // No peak worth the name in the signal (see the reference file), but the cut still
+      // holds the weak local maximum there is, rather than a slope that only rises.
+      EXPECT_GE(prominence, limits.min_weak_prominence_db)
+          << name << " " << ref.pinyin << " #" << i << " " << cut.start_ms << "-" << cut.end_ms;
     }
   }
   std::sort(errors.begin(), errors.end());
@@ -214,13 +220,14 @@ void ExpectReferenceAlignment(const std::string& name, const RealSpeechLimits& l
 // Limits: measured 18 / 69 ms (median / worst; the worst are run edges before pauses,
 // placed by the detector where the reference is itself good to ±30 ms) and ≥ 4.5 dB.
 TEST(SegmentRecording, AishellSentenceHasItsTwelveSyllables) {
-  ExpectReferenceAlignment("aishell-BAC009S0724W0121", {25.0, 80.0, 3.0});
+  ExpectReferenceAlignment("aishell-BAC009S0724W0121", {25.0, 80.0, 3.0, 0.5});
 }
 
 // Measured 8 / 48 ms (the worst: zhong4|yao4, where only the duration prior knows the
-// cut) and ≥ 3.7 dB for the 18 syllables with a peak of their own.
+// cut), ≥ 3.7 dB for the 18 syllables with a peak of their own, and 0.9 (zhong4) and
+// 1.4 dB (lai2) for the two without.
 TEST(SegmentRecording, PaddleSpeechSentenceHasItsTwentySyllables) {
-  ExpectReferenceAlignment("paddlespeech_zh", {15.0, 60.0, 3.0});
+  ExpectReferenceAlignment("paddlespeech_zh", {15.0, 60.0, 3.0, 0.5});
 }
 
 TEST(SegmentCommand, ExitCodesFollowTheContract) {
