@@ -2,7 +2,10 @@
 # Issue 6 figures on rendered corpora whose reference model is known: trains on the sample
 # corpus (videos: tracked and segmented; and the truth tracks and labels given directly)
 # and prints the held-out curve RMSE (MW0) of each model against the truth curves of a
-# second corpus with other syllables and another seed. Usage:
+# second corpus with other syllables and another seed, and every learned target more than
+# 0.03 MW0 off the reference. To tell tracking from segmentation, it also trains on the
+# tracked curves with the truth labels, and on the truth curves with the segmenter's labels
+# (both from the batch cache). Usage:
 #   DVM=build/release/bin/dvm scripts/measure-training.sh [OUT_DIR] [SEED]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,7 +19,7 @@ mkdir -p "$out"
 held_list="$out/held_out.txt"
 printf '%s\n' a2 o4 e2 yi3 wu2 yu1 er3 bo1 pu1 mi2 fo2 de2 tu1 ni3 lu4 ge1 ke4 he1 \
   ji4 qu1 xi2 zhu1 chi2 shu1 re4 zu3 ce4 sa1 > "$held_list"
-rm -rf "$out/train" "$out/held"
+rm -rf "$out/train" "$out/held" "$out/cache" "$out/held_rmse.txt"
 $dvm render-corpus --syllables samples/corpus/syllables.txt -o "$out/train" "${render[@]}" >/dev/null
 $dvm render-corpus --syllables "$held_list" -o "$out/held" --seed "$seed" "${render[@]}" >/dev/null
 for d in train held; do
@@ -24,8 +27,25 @@ for d in train held; do
 done
 $dvm batch "$out/train/manifest.tsv" -o "$out/video_model.json" --cache "$out/cache" --jobs 2 >/dev/null
 $dvm train "$out/train/truth.tsv" -o "$out/truth_model.json" >/dev/null
-video=$($dvm eval --model "$out/video_model.json" "$out/held/truth.tsv" | awk '$1=="all"{print $NF}')
-truth=$($dvm eval --model "$out/truth_model.json" "$out/held/truth.tsv" | awk '$1=="all"{print $NF}')
+# The cache's tracks and segmentations, each paired with the other input's truth.
+printf '# tracked curves with the truth labels\n' > "$out/train/tracked_truth_labels.tsv"
+printf '# truth curves with the segmented labels\n' > "$out/train/truth_segmented_labels.tsv"
+for entry in "$out"/cache/recordings/*/*/entry.json; do
+  dir=$(dirname "$entry")
+  media=$(grep -o '"media": *"[^"]*"' "$entry" | sed -E 's/.*"([^"]*)"$/\1/')
+  name=${media%.mp4}
+  pinyin=$(awk -F'\t' -v m="$media" '$1 == m {print $2}' "$out/train/manifest.tsv")
+  printf '%s|%s\t%s\n' "$(realpath "$dir/track.csv")" "$name.TextGrid" "$pinyin" >> "$out/train/tracked_truth_labels.tsv"
+  printf '%s|%s\t%s\n' "$name.truth.csv" "$(realpath "$dir/labels.TextGrid")" "$pinyin" >> "$out/train/truth_segmented_labels.tsv"
+done
+$dvm train "$out/train/tracked_truth_labels.tsv" -o "$out/tracked_truth_labels_model.json" >/dev/null
+$dvm train "$out/train/truth_segmented_labels.tsv" -o "$out/truth_segmented_labels_model.json" >/dev/null
+for name in video truth tracked_truth_labels truth_segmented_labels; do
+  rmse=$($dvm eval --model "$out/${name}_model.json" "$out/held/truth.tsv" | awk '$1=="all"{print $NF}')
+  echo "$name" "$rmse" >> "$out/held_rmse.txt"
+done
+video=$(awk '$1=="video"{print $2}' "$out/held_rmse.txt")
+truth=$(awk '$1=="truth"{print $2}' "$out/held_rmse.txt")
 echo "held-out curve RMSE vs truth, model trained from the videos:        $video MW0 (target <= 0.02)"
 echo "held-out curve RMSE vs truth, model trained from truth tracks+labels: $truth MW0 (target <= 0.005)"
 if command -v python3 >/dev/null; then
@@ -33,16 +53,16 @@ if command -v python3 >/dev/null; then
 import json, sys
 out = sys.argv[1]
 ref = json.load(open("samples/corpus/reference_model.json"))
-finals = "a o e i u v er ii".split()
-for name in ("video_model", "truth_model"):
-    m = json.load(open(f"{out}/{name}.json"))
-    def worst(names):
-        return max((abs(m["visemes"][v][p]["target"] - ref["visemes"][v][p]["target"]), v, p)
-                   for v in names for p in m["parameters"])
-    initials = [v for v in m["visemes"] if v not in finals]
-    f, i = worst(finals), worst(initials)
-    print(f"{name}: largest target error, finals {f[0]:.4f} MW0 ({f[1]} {f[2]}), "
-          f"initials {i[0]:.4f} MW0 ({i[1]} {i[2]}); c = {m['exponent_c']:.3f} (reference "
-          f"{ref['exponent_c']})")
+held = dict(line.split() for line in open(f"{out}/held_rmse.txt"))
+for name, what in (("video", "tracked and segmented (the videos)"), ("truth", "truth tracks and labels"),
+                   ("tracked_truth_labels", "tracked curves, truth labels"),
+                   ("truth_segmented_labels", "truth curves, segmented labels")):
+    m = json.load(open(f"{out}/{name}_model.json"))
+    errors = sorted(((abs(m["visemes"][v][p]["target"] - ref["visemes"][v][p]["target"]), v, p)
+                     for v in m["visemes"] for p in m["parameters"]), reverse=True)
+    off = [f"{v} {p} {e:.3f}" for e, v, p in errors if e > 0.03]
+    print(f"{what}: held-out RMSE {held[name]} MW0, c = {m['exponent_c']:.3f} (reference "
+          f"{ref['exponent_c']}); {len(off)} of {len(errors)} targets more than 0.03 MW0 off"
+          + (": " + ", ".join(off) if off else ""))
 PY
 fi
