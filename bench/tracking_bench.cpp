@@ -85,8 +85,8 @@ ErrorStats RunDrawn(const fs::path& dir, const Case& c, unsigned seed, int frame
   dvm::tracking::TrackVideoOptions options;
   options.input = video;
   options.use_roi = true;
-  options.roi = {static_cast<int>(centre.x - 0.85 * c.width_px), static_cast<int>(centre.y - 0.6 * c.width_px),
-                 static_cast<int>(1.7 * c.width_px), static_cast<int>(1.2 * c.width_px)};
+  const cv::Rect roi = dvm::testing::MouthRoi(centre, c.width_px);
+  options.roi = {roi.x, roi.y, roi.width, roi.height};
   if (dump) options.overlay_path = (dir / "drawn_overlay.mp4").string();
   const auto result = dvm::tracking::TrackVideo(options);
   const auto tracked = Tracked(result.track);
@@ -180,10 +180,9 @@ ErrorStats RunRendered(const fs::path& dir, const RenderCase& c, unsigned seed, 
   options.input = video;
   if (keep != dir) options.overlay_path = (keep / "rendered_overlay.mp4").string();
   if (!c.photo) {
-    const double w = c.mw0_px;
+    const cv::Rect roi = dvm::testing::MouthRoi({truth[0].centre_x_px, truth[0].centre_y_px}, c.mw0_px);
     options.use_roi = true;
-    options.roi = {static_cast<int>(truth[0].centre_x_px - 0.85 * w), static_cast<int>(truth[0].centre_y_px - 0.6 * w),
-                   static_cast<int>(1.7 * w), static_cast<int>(1.2 * w)};
+    options.roi = {roi.x, roi.y, roi.width, roi.height};
   }
   const auto tracked = Tracked(dvm::tracking::TrackVideo(options).track);
   if (dump != nullptr) {

@@ -200,6 +200,11 @@ std::vector<DrawnMouth> MouthSequence(int frames, double mean_width_px, cv::Poin
   return sequence;
 }
 
+cv::Rect MouthRoi(cv::Point2d centre, double width_px) {
+  return {static_cast<int>(centre.x - 0.85 * width_px), static_cast<int>(centre.y - 0.6 * width_px),
+          static_cast<int>(1.7 * width_px), static_cast<int>(1.2 * width_px)};
+}
+
 void WriteVideo(const std::string& path, const std::vector<cv::Mat>& frames, int crf) {
   media::VideoWriterOptions options;
   options.width = frames.front().cols;

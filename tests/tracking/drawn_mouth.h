@@ -42,6 +42,10 @@ cv::Mat DrawMouthFrame(const DrawnMouth& mouth, const DrawOptions& options, cv::
 std::vector<DrawnMouth> MouthSequence(int frames, double mean_width_px, cv::Point2d centre,
                                       unsigned seed);
 
+// The region the tests and the bench search for a mouth of `width_px` centred at `centre`
+// (as --roi does): 1.7 × 1.2 widths about it.
+cv::Rect MouthRoi(cv::Point2d centre, double width_px);
+
 // Writes frames as H.264 MP4 (media::VideoWriter) at 25 fps; returns the path.
 void WriteVideo(const std::string& path, const std::vector<cv::Mat>& frames, int crf);
 

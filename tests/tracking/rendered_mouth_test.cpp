@@ -1,4 +1,5 @@
-// The tracker's start on `dvm render`'s own faces: the first fit must find both lips.
+// The tracker on `dvm render`'s own faces: the start finds both lips, a wide-open mouth's
+// stretched lower lip is measured.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,10 +9,30 @@
 #include <opencv2/core.hpp>
 
 #include "render/face_scene.h"
+#include "tracking/drawn_mouth.h"
 #include "tracking/lip_tracker.h"
 
 namespace dvm::tracking {
 namespace {
+
+// The plain synthetic face around a mouth of MW0 `mw0` px, as the bench frames it.
+render::SceneOptions PlainScene(double mw0, double blur_sigma_px) {
+  render::SceneOptions scene;
+  scene.mouth_width_px = mw0;
+  scene.width_px = static_cast<int>(2.4 * mw0) & ~1;
+  scene.height_px = static_cast<int>(1.8 * mw0) & ~1;
+  scene.blur_sigma_px = blur_sigma_px;
+  return scene;
+}
+
+// Tracker options searching the mouth around where the renderer put it.
+TrackerOptions AroundTheMouth(const render::FrameTruth& truth, double mw0) {
+  TrackerOptions options;
+  options.roi = testing::MouthRoi({truth.pose.centre_x_px, truth.pose.centre_y_px}, mw0);
+  return options;
+}
+
+cv::Mat Image(media::VideoFrame& frame) { return cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()); }
 
 // On a 160 px mouth the reddest few per cent of the region are the lower lip's: a lip
 // blob of those alone (speaker 122's upper lip, in shadow, fell out of it) started a fit
@@ -19,21 +40,13 @@ namespace {
 TEST(TrackerStart, FindsBothLipsOfClosedRenderedMouths) {
   for (const double mw0 : {100.0, 160.0}) {
     for (std::uint64_t speaker = 120; speaker < 126; ++speaker) {
-      render::SceneOptions scene;
-      scene.mouth_width_px = mw0;
-      scene.width_px = static_cast<int>(2.4 * mw0) & ~1;
-      scene.height_px = static_cast<int>(1.8 * mw0) & ~1;
-      scene.blur_sigma_px = 1.0;
+      render::SceneOptions scene = PlainScene(mw0, 1.0);
       scene.speaker_seed = speaker;
       render::FaceScene face(scene);
       media::VideoFrame frame;
       const render::FrameTruth truth = face.Render(0.0, {1.0, 0.0, 0.12, 0.14}, &frame);
-      TrackerOptions options;
-      options.roi = cv::Rect(static_cast<int>(truth.pose.centre_x_px - 0.85 * mw0),
-                             static_cast<int>(truth.pose.centre_y_px - 0.6 * mw0), static_cast<int>(1.7 * mw0),
-                             static_cast<int>(1.2 * mw0));
-      LipTracker tracker(options);
-      const MouthObservation seen = tracker.Track(cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()));
+      LipTracker tracker(AroundTheMouth(truth, mw0));
+      const MouthObservation seen = tracker.Track(Image(frame));
       ASSERT_TRUE(seen.ok) << "MW0 " << mw0 << " speaker " << speaker;
       EXPECT_NEAR(seen.measures.upper_px, truth.shape_px.upper_px, 1.5) << "MW0 " << mw0 << " speaker " << speaker;
       EXPECT_NEAR(seen.measures.lower_px, truth.shape_px.lower_px, 1.5) << "MW0 " << mw0 << " speaker " << speaker;
@@ -49,11 +62,7 @@ TEST(TrackerStart, FindsBothLipsOfClosedRenderedMouths) {
 // from the outer one, and the opening read 1.9 px small.
 TEST(RenderedMouth, WideOpenMouthsStretchedLowerLipIsMeasured) {
   for (const double mw0 : {60.0, 100.0}) {
-    render::SceneOptions scene;
-    scene.mouth_width_px = mw0;
-    scene.width_px = static_cast<int>(2.4 * mw0) & ~1;
-    scene.height_px = static_cast<int>(1.8 * mw0) & ~1;
-    scene.blur_sigma_px = 0.6;
+    render::SceneOptions scene = PlainScene(mw0, 0.6);
     scene.noise_sigma = 2.0;
     render::FaceScene face(scene);
     media::VideoFrame frame;
@@ -63,14 +72,8 @@ TEST(RenderedMouth, WideOpenMouthsStretchedLowerLipIsMeasured) {
       const double f = std::clamp((k - 2) / 8.0, 0.0, 1.0);
       const render::FrameTruth truth =
           face.Render(40.0 * k, {1.0 - 0.05 * f, 0.5 * f, 0.13 + 0.05 * f, 0.15 + 0.27 * f}, &frame);
-      if (!tracker) {
-        TrackerOptions options;
-        options.roi = cv::Rect(static_cast<int>(truth.pose.centre_x_px - 0.85 * mw0),
-                               static_cast<int>(truth.pose.centre_y_px - 0.6 * mw0), static_cast<int>(1.7 * mw0),
-                               static_cast<int>(1.2 * mw0));
-        tracker.emplace(options);
-      }
-      const MouthObservation seen = tracker->Track(cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()));
+      if (!tracker) tracker.emplace(AroundTheMouth(truth, mw0));
+      const MouthObservation seen = tracker->Track(Image(frame));
       ASSERT_TRUE(seen.ok) << "MW0 " << mw0 << " frame " << k;
       if (f == 1.0) worst = std::max(worst, std::abs(seen.measures.opening_px - truth.shape_px.opening_px));
     }

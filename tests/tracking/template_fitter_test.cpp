@@ -32,9 +32,7 @@ DrawnMouth Mouth(double width, double opening) {
 // Starts as the tracker does on a first frame: the pseudo-hue blob in a region around the
 // mouth, colours from the blob, then fits that relearn colours from the fit.
 FitResult FitFromScratch(const cv::Mat& frame, const DrawnMouth& m) {
-  const cv::Rect region(static_cast<int>(m.centre_x_px - 0.85 * m.width_px),
-                        static_cast<int>(m.centre_y_px - 0.6 * m.width_px),
-                        static_cast<int>(1.7 * m.width_px), static_cast<int>(1.2 * m.width_px));
+  const cv::Rect region = testing::MouthRoi({m.centre_x_px, m.centre_y_px}, m.width_px);
   const auto start = MouthFinder::FindMouth(frame, region);
   EXPECT_TRUE(start.has_value());
   if (!start) return {};

@@ -41,8 +41,8 @@ Rendered Render(double width_px, DrawStyle style, double noise, double blur, int
   options.blur_sigma_px = blur;
   cv::RNG rng(seed);
   for (const DrawnMouth& m : r.truth) r.frames.push_back(testing::DrawMouthFrame(m, options, cv::Size(w, h), &rng));
-  r.roi = {static_cast<int>(centre.x - 0.85 * width_px), static_cast<int>(centre.y - 0.6 * width_px),
-           static_cast<int>(1.7 * width_px), static_cast<int>(1.2 * width_px)};
+  const cv::Rect roi = testing::MouthRoi(centre, width_px);
+  r.roi = {roi.x, roi.y, roi.width, roi.height};
   return r;
 }
 
