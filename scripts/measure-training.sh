@@ -5,7 +5,9 @@
 # second corpus with other syllables and another seed, and every learned target more than
 # 0.03 MW0 off the reference. To tell tracking from segmentation, it also trains on the
 # tracked curves with the truth labels, and on the truth curves with the segmenter's labels
-# (both from the batch cache). Usage:
+# (both from the batch cache). Each target off is listed with its standard error (the
+# model's training.target_se_mw), and the count is also given over the targets the corpus
+# pins down (standard error at most 0.01 MW0, a third of the tolerance). Usage:
 #   DVM=build/release/bin/dvm scripts/measure-training.sh [OUT_DIR] [SEED]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -58,11 +60,18 @@ for name, what in (("video", "tracked and segmented (the videos)"), ("truth", "t
                    ("tracked_truth_labels", "tracked curves, truth labels"),
                    ("truth_segmented_labels", "truth curves, segmented labels")):
     m = json.load(open(f"{out}/{name}_model.json"))
-    errors = sorted(((abs(m["visemes"][v][p]["target"] - ref["visemes"][v][p]["target"]), v, p)
+    se = m["training"].get("target_se_mw", {})
+    errors = sorted(((abs(m["visemes"][v][p]["target"] - ref["visemes"][v][p]["target"]), v, p,
+                      se.get(v, {}).get(p))
                      for v in m["visemes"] for p in m["parameters"]), reverse=True)
-    off = [f"{v} {p} {e:.3f}" for e, v, p in errors if e > 0.03]
+    off = [f"{v} {p} {e:.3f} (se {s:.3f})" if s is not None else f"{v} {p} {e:.3f}"
+           for e, v, p, s in errors if e > 0.03]
+    pinned = [(e, v, p) for e, v, p, s in errors if s is not None and s <= 0.01]
+    pinned_off = [f"{v} {p} {e:.3f}" for e, v, p in pinned if e > 0.03]
     print(f"{what}: held-out RMSE {held[name]} MW0, c = {m['exponent_c']:.3f} (reference "
           f"{ref['exponent_c']}); {len(off)} of {len(errors)} targets more than 0.03 MW0 off"
-          + (": " + ", ".join(off) if off else ""))
+          + (": " + ", ".join(off) if off else "")
+          + f"; of the {len(pinned)} targets the corpus pins down (standard error <= 0.01 MW0), "
+          f"{len(pinned_off)} off" + (": " + ", ".join(pinned_off) if pinned_off else ""))
 PY
 fi

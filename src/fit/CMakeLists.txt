@@ -9,6 +9,7 @@ dvm_add_library(NAME fit SOURCES
   model_evaluation.cpp
   recording.cpp
   staged_fitter.cpp
+  target_uncertainty.cpp
 )
 # fit_problem.h and curve_cost.h show Ceres types.
 target_link_libraries(dvm_fit PUBLIC dvm::model dvm::io Ceres::ceres)

@@ -27,6 +27,21 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// {"a": {"width": 0.0012, …}, …}; null where a target is undetermined.
+std::string TargetErrorsJson(const TargetErrors& errors, const std::vector<std::string>& parameters) {
+  std::string json = "{";
+  for (const auto& [viseme, per_parameter] : errors) {
+    json += (json.size() > 1 ? ", \"" : "\"") + viseme + "\": {";
+    for (size_t p = 0; p < parameters.size(); ++p) {
+      const double se = per_parameter[p];
+      json += (p > 0 ? ", \"" : "\"") + parameters[p] + "\": ";
+      json += std::isfinite(se) ? io::FormatNumber(se) : "null";
+    }
+    json += "}";
+  }
+  return json + "}";
+}
+
 // Runs task(0) … task(n − 1) on up to `threads` threads; rethrows the first failure (by
 // task index, so the error does not depend on scheduling either).
 template <typename Task>
@@ -314,6 +329,8 @@ FitResult StagedFit::Run(const model::VisemeModel& start) {
     }
   }
   result.rmse_mw = ModelSquaredError(result.model, compiled_, all).Rmse();
+  result.target_se_mw =
+      TargetStandardErrors(compiled_, all, covered, options_.fit_closure, &blocks_, options_.problem);
   result.seconds = SecondsSince(started);
 
   model::TrainingInfo info;
@@ -324,6 +341,7 @@ FitResult StagedFit::Run(const model::VisemeModel& start) {
                      ", \"frames\": " + std::to_string(compiled_.FrameCount()) + "}";
   info.dvm_version = DVM_VERSION;
   info.viseme_rmse_mw = VisemeRmse(result.model, compiled_);
+  info.extra_json["target_se_mw"] = TargetErrorsJson(result.target_se_mw, compiled_.parameters());
   info.extra_json["rounds"] = std::to_string(result.rounds);
   info.extra_json["robust_loss"] = std::string("\"") + RobustLossName(options_.problem.robust) + "\"";
   if (options_.joint) {

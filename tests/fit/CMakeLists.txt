@@ -8,4 +8,5 @@ dvm_add_test(NAME fit
     recording_test.cpp
     staged_fitter_test.cpp
     synthetic_corpus.cpp
+    target_uncertainty_test.cpp
   LIBS dvm::fit dvm::model dvm::io)

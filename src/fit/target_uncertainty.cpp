@@ -1,0 +1,83 @@
+#include "fit/target_uncertainty.h"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace dvm::fit {
+
+TargetErrors TargetStandardErrors(const CompiledCorpus& corpus, const std::vector<size_t>& recordings,
+                                  const std::set<std::string>& visemes, bool closure_free,
+                                  ModelBlocks* blocks, const ProblemOptions& options) {
+  const size_t parameters = corpus.parameters().size();
+  TargetErrors errors;
+  for (const std::string& v : visemes) {
+    errors[v].assign(parameters, std::numeric_limits<double>::quiet_NaN());
+  }
+  FreeSet free;
+  free.visemes = visemes;
+  free.closure = closure_free;
+  free.silence = free.exponent_c = true;
+  free.silence_anchor = false;  // the α gauge, as in the joint pass
+  std::vector<size_t> all(parameters);
+  for (size_t p = 0; p < parameters; ++p) all[p] = p;
+  ProblemOptions plain = options;
+  // The curvature of the least-squares loss itself: a robust loss would rescale rows.
+  plain.robust = RobustLoss::kNone;
+  plain.threads = 1;
+  FitProblem problem(corpus, recordings, all, free, blocks, plain);
+  if (problem.Empty()) return errors;
+
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.parameter_blocks = problem.free_blocks();
+  evaluate.num_threads = 1;
+  double cost = 0.0;
+  ceres::CRSMatrix jacobian;
+  if (!problem.problem().Evaluate(evaluate, &cost, nullptr, nullptr, &jacobian)) return errors;
+  const int n = jacobian.num_rows, p = jacobian.num_cols;
+  if (n <= p) return errors;
+
+  // JᵀJ from the sparse rows; the weak priors on dominance (fit_problem.h) are among the
+  // rows, so a number the curves leave open is held by them rather than infinitely loose.
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(p, p);
+  for (int r = 0; r < n; ++r) {
+    for (int a = jacobian.rows[r]; a < jacobian.rows[r + 1]; ++a) {
+      for (int b = a; b < jacobian.rows[r + 1]; ++b) {
+        normal(jacobian.cols[a], jacobian.cols[b]) += jacobian.values[a] * jacobian.values[b];
+      }
+    }
+  }
+  normal = normal.selfadjointView<Eigen::Upper>();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(normal);
+  if (eigen.info() != Eigen::Success) return errors;
+  const Eigen::VectorXd& lambda = eigen.eigenvalues();
+  const double cutoff = 1e-12 * std::max(0.0, lambda.maxCoeff());
+  // σ² from the same rows: 2·cost = Σr² over n rows and p numbers.
+  const double variance = 2.0 * cost / static_cast<double>(n - p);
+
+  std::map<const double*, int> column;
+  int offset = 0;
+  for (double* block : problem.free_blocks()) {
+    column[block] = offset;
+    offset += problem.problem().ParameterBlockSize(block);
+  }
+  for (auto& [viseme, per_parameter] : errors) {
+    for (size_t q = 0; q < parameters; ++q) {
+      const auto found = column.find(blocks->Viseme(viseme, q));
+      if (found == column.end()) continue;
+      const int j = found->second + kTarget;
+      // The pseudo-inverse's diagonal: directions with no curvature carry no information.
+      double inverse = 0.0;
+      for (int k = 0; k < p; ++k) {
+        const double weight = eigen.eigenvectors()(j, k);
+        if (lambda[k] > cutoff) inverse += weight * weight / lambda[k];
+      }
+      per_parameter[q] = std::sqrt(variance * inverse);
+    }
+  }
+  return errors;
+}
+
+}  // namespace dvm::fit
