@@ -7,15 +7,19 @@
 # tracked curves with the truth labels, and on the truth curves with the segmenter's labels
 # (both from the batch cache). Each target off is listed with its standard error (the
 # model's training.target_se_mw), and the count is also given over the targets the corpus
-# pins down (standard error at most 0.01 MW0, a third of the tolerance). Usage:
+# pins down (standard error at most 0.01 MW0, a third of the tolerance). REF= renders both
+# corpora from another reference model (scripts/perturb-model.py makes one). Usage:
 #   DVM=build/release/bin/dvm scripts/measure-training.sh [OUT_DIR] [SEED]
+#   python3 scripts/perturb-model.py samples/corpus/reference_model.json 5 -o /tmp/ref5.json
+#   REF=/tmp/ref5.json DVM=build/release/bin/dvm scripts/measure-training.sh out/ref5
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dvm=${DVM:-build/release/bin/dvm}
 out=${1:-out/measure-training}
 seed=${2:-99}
 face=/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg
-render=(--model samples/corpus/reference_model.json --face "$face" --size 320x240
+ref=${REF:-samples/corpus/reference_model.json}
+render=(--model "$ref" --face "$face" --size 320x240
         --mouth-width-px 60 --noise 2)
 mkdir -p "$out"
 held_list="$out/held_out.txt"
@@ -51,10 +55,10 @@ truth=$(awk '$1=="truth"{print $2}' "$out/held_rmse.txt")
 echo "held-out curve RMSE vs truth, model trained from the videos:        $video MW0 (target <= 0.02)"
 echo "held-out curve RMSE vs truth, model trained from truth tracks+labels: $truth MW0 (target <= 0.005)"
 if command -v python3 >/dev/null; then
-  python3 - "$out" <<'PY'
+  python3 - "$out" "$ref" <<'PY'
 import json, sys
 out = sys.argv[1]
-ref = json.load(open("samples/corpus/reference_model.json"))
+ref = json.load(open(sys.argv[2]))
 held = dict(line.split() for line in open(f"{out}/held_rmse.txt"))
 for name, what in (("video", "tracked and segmented (the videos)"), ("truth", "truth tracks and labels"),
                    ("tracked_truth_labels", "tracked curves, truth labels"),
