@@ -35,9 +35,10 @@ constexpr double kMinLipPx = 0.5;
 // A lip is at least this share of its outer height thick at the middle, so the inner
 // contour may not swallow a lip that is darker than the other (a thin dark upper lip) —
 // but need not be thicker than this share of the half-width: a wide-open jaw stretches
-// the lower lip to ~0.1 of its outer height (a 60 px mouth's "a": 3.5 px of 25).
+// the lips thin (a 60 px mouth's "a": the lower lip 3.5 px of 25, and with a fuller
+// opening both lips 1.5 px, the renderer's thinnest, 0.025 of the width).
 constexpr double kMinLipShare = 0.2;
-constexpr double kMinLipHalfWidthShare = 0.08;
+constexpr double kMinLipHalfWidthShare = 0.05;
 
 inline double MinLip(double height, double half_width) {
   return std::max(kMinLipPx, std::min(kMinLipShare * height, kMinLipHalfWidthShare * half_width));

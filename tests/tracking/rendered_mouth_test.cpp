@@ -57,27 +57,40 @@ TEST(TrackerStart, FindsBothLipsOfClosedRenderedMouths) {
   }
 }
 
+// The largest opening error (px) once a mouth opened from closed to `open` (MW0 units)
+// over 8 frames is held there.
+double WideOpenError(double mw0, const render::MouthParametersMw& open) {
+  render::SceneOptions scene = PlainScene(mw0, 0.6);
+  scene.noise_sigma = 2.0;
+  render::FaceScene face(scene);
+  media::VideoFrame frame;
+  std::optional<LipTracker> tracker;
+  double worst = 0.0;
+  for (int k = 0; k < 16; ++k) {
+    const double f = std::clamp((k - 2) / 8.0, 0.0, 1.0);
+    const render::FrameTruth truth = face.Render(
+        40.0 * k,
+        {1.0 + f * (open.width - 1.0), f * open.opening, 0.13 + f * (open.upper - 0.13),
+         0.15 + f * (open.lower - 0.15)},
+        &frame);
+    if (!tracker) tracker.emplace(AroundTheMouth(truth, mw0));
+    const MouthObservation seen = tracker->Track(Image(frame));
+    EXPECT_TRUE(seen.ok) << "MW0 " << mw0 << " frame " << k;
+    if (f == 1.0) worst = std::max(worst, std::abs(seen.measures.opening_px - truth.shape_px.opening_px));
+  }
+  return worst;
+}
+
 // The sample corpus' "a": the jaw wide open stretches the lower lip to 3.5 px of its
 // 25 px outer height at 60 px; the inner contour had been kept 0.2 of the outer height
-// from the outer one, and the opening read 1.9 px small.
+// from the outer one, and the opening read 1.9 px small. Stretched further (a reference
+// model whose "a" has upper 0.16 and lower 0.39 about an opening of 0.5), both lips are
+// drawn at the renderer's thinnest, 0.025 of the width (1.5 px at 60 px); a limit of 0.08
+// of the half-width read that opening 1.8 px small at 60 px and 2.3 px at 100.
 TEST(RenderedMouth, WideOpenMouthsStretchedLowerLipIsMeasured) {
   for (const double mw0 : {60.0, 100.0}) {
-    render::SceneOptions scene = PlainScene(mw0, 0.6);
-    scene.noise_sigma = 2.0;
-    render::FaceScene face(scene);
-    media::VideoFrame frame;
-    std::optional<LipTracker> tracker;
-    double worst = 0.0;
-    for (int k = 0; k < 16; ++k) {  // closed, opening over 8 frames, then held
-      const double f = std::clamp((k - 2) / 8.0, 0.0, 1.0);
-      const render::FrameTruth truth =
-          face.Render(40.0 * k, {1.0 - 0.05 * f, 0.5 * f, 0.13 + 0.05 * f, 0.15 + 0.27 * f}, &frame);
-      if (!tracker) tracker.emplace(AroundTheMouth(truth, mw0));
-      const MouthObservation seen = tracker->Track(Image(frame));
-      ASSERT_TRUE(seen.ok) << "MW0 " << mw0 << " frame " << k;
-      if (f == 1.0) worst = std::max(worst, std::abs(seen.measures.opening_px - truth.shape_px.opening_px));
-    }
-    EXPECT_LT(worst, 0.03 * mw0) << "MW0 " << mw0;
+    EXPECT_LT(WideOpenError(mw0, {0.95, 0.5, 0.18, 0.42}), 0.03 * mw0) << "MW0 " << mw0;
+    EXPECT_LT(WideOpenError(mw0, {1.0, 0.5, 0.16, 0.39}), 1.2) << "MW0 " << mw0 << ", thinnest lips";
   }
 }
 
