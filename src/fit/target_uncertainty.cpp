@@ -68,13 +68,18 @@ TargetErrors TargetStandardErrors(const CompiledCorpus& corpus, const std::vecto
       const auto found = column.find(blocks->Viseme(viseme, q));
       if (found == column.end()) continue;
       const int j = found->second + kTarget;
-      // The pseudo-inverse's diagonal: directions with no curvature carry no information.
-      double inverse = 0.0;
+      // The inverse's diagonal. A target with a share in a direction the curves do not
+      // bend at all is not determined: its error is unbounded, reported as NaN.
+      double inverse = 0.0, unbent = 0.0;
       for (int k = 0; k < p; ++k) {
         const double weight = eigen.eigenvectors()(j, k);
-        if (lambda[k] > cutoff) inverse += weight * weight / lambda[k];
+        if (lambda[k] > cutoff) {
+          inverse += weight * weight / lambda[k];
+        } else {
+          unbent += weight * weight;
+        }
       }
-      per_parameter[q] = std::sqrt(variance * inverse);
+      if (unbent < 1e-6) per_parameter[q] = std::sqrt(variance * inverse);
     }
   }
   return errors;

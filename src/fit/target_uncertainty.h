@@ -24,7 +24,8 @@
 namespace dvm::fit {
 
 // viseme → one standard error per model parameter (MW0); NaN where the corpus leaves a
-// target undetermined (no residual depends on it, or fewer residuals than numbers).
+// target undetermined (no residual depends on it, the curves do not bend with it, or
+// there are fewer residuals than numbers).
 using TargetErrors = std::map<std::string, std::vector<double>>;
 
 // `blocks` holds the fitted model (read, not changed); `visemes` are the trained ones.
