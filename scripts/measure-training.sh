@@ -72,8 +72,10 @@ for name, what in (("video", "tracked and segmented (the videos)"), ("truth", "t
            for e, v, p, s in errors if e > 0.03]
     pinned = [(e, v, p) for e, v, p, s in errors if s is not None and s <= 0.01]
     pinned_off = [f"{v} {p} {e:.3f}" for e, v, p in pinned if e > 0.03]
-    print(f"{what}: held-out RMSE {held[name]} MW0, c = {m['exponent_c']:.3f} (reference "
-          f"{ref['exponent_c']}); {len(off)} of {len(errors)} targets more than 0.03 MW0 off"
+    c_se = m["training"].get("exponent_c_se")
+    c_text = f"{m['exponent_c']:.3f}" + (f" (se {c_se:.3f})" if c_se is not None else "")
+    print(f"{what}: held-out RMSE {held[name]} MW0, c = {c_text}, reference "
+          f"{ref['exponent_c']}; {len(off)} of {len(errors)} targets more than 0.03 MW0 off"
           + (": " + ", ".join(off) if off else "")
           + f"; of the {len(pinned)} targets the corpus pins down (standard error <= 0.01 MW0), "
           f"{len(pinned_off)} off" + (": " + ", ".join(pinned_off) if pinned_off else ""))

@@ -329,8 +329,8 @@ FitResult StagedFit::Run(const model::VisemeModel& start) {
     }
   }
   result.rmse_mw = ModelSquaredError(result.model, compiled_, all).Rmse();
-  result.target_se_mw =
-      TargetStandardErrors(compiled_, all, covered, options_.fit_closure, &blocks_, options_.problem);
+  result.uncertainty =
+      EstimateUncertainty(compiled_, all, covered, options_.fit_closure, &blocks_, options_.problem);
   result.seconds = SecondsSince(started);
 
   model::TrainingInfo info;
@@ -341,7 +341,9 @@ FitResult StagedFit::Run(const model::VisemeModel& start) {
                      ", \"frames\": " + std::to_string(compiled_.FrameCount()) + "}";
   info.dvm_version = DVM_VERSION;
   info.viseme_rmse_mw = VisemeRmse(result.model, compiled_);
-  info.extra_json["target_se_mw"] = TargetErrorsJson(result.target_se_mw, compiled_.parameters());
+  info.extra_json["target_se_mw"] = TargetErrorsJson(result.uncertainty.target_se_mw, compiled_.parameters());
+  const double c_se = result.uncertainty.exponent_c_se;
+  info.extra_json["exponent_c_se"] = std::isfinite(c_se) ? io::FormatNumber(c_se) : "null";
   info.extra_json["rounds"] = std::to_string(result.rounds);
   info.extra_json["robust_loss"] = std::string("\"") + RobustLossName(options_.problem.robust) + "\"";
   if (options_.joint) {

@@ -26,8 +26,8 @@
 // viseme hardly moves a parameter the data fix only α·(T − T_0), and the prior keeps its
 // dominance shape plausible so that the target stays meaningful; elsewhere it is
 // negligible. Visemes the corpus does not cover keep the start model's numbers and are
-// marked `trained: false`. Each trained target comes with its standard error, so that a
-// user can tell a target the corpus pins down from one it barely sees. The fitter never
+// marked `trained: false`. Each trained target (and c) comes with its standard error, so
+// that a user can tell a number the corpus pins down from one it barely sees. The fitter never
 // prints; `progress` (optional) hears each stage start.
 
 #include <functional>
@@ -83,9 +83,9 @@ struct FitResult {
   double staged_rmse_mw = 0.0;       // all recordings, after stage 2
   double staged_exponent_c = 0.0;
   double rmse_mw = 0.0;              // all recordings, final
-  // Standard error of every trained target (target_uncertainty.h), also written to the
-  // model's training.target_se_mw.
-  TargetErrors target_se_mw;
+  // Standard errors of every trained target and of c (target_uncertainty.h), also
+  // written to the model's training.target_se_mw and training.exponent_c_se.
+  Uncertainty uncertainty;
   std::vector<std::string> trained;  // visemes the corpus covered
   std::vector<std::string> untrained;
   double seconds = 0.0;

@@ -8,11 +8,12 @@
 
 namespace dvm::fit {
 
-TargetErrors TargetStandardErrors(const CompiledCorpus& corpus, const std::vector<size_t>& recordings,
-                                  const std::set<std::string>& visemes, bool closure_free,
-                                  ModelBlocks* blocks, const ProblemOptions& options) {
+Uncertainty EstimateUncertainty(const CompiledCorpus& corpus, const std::vector<size_t>& recordings,
+                                const std::set<std::string>& visemes, bool closure_free,
+                                ModelBlocks* blocks, const ProblemOptions& options) {
   const size_t parameters = corpus.parameters().size();
-  TargetErrors errors;
+  Uncertainty result;
+  TargetErrors& errors = result.target_se_mw;
   for (const std::string& v : visemes) {
     errors[v].assign(parameters, std::numeric_limits<double>::quiet_NaN());
   }
@@ -28,16 +29,16 @@ TargetErrors TargetStandardErrors(const CompiledCorpus& corpus, const std::vecto
   plain.robust = RobustLoss::kNone;
   plain.threads = 1;
   FitProblem problem(corpus, recordings, all, free, blocks, plain);
-  if (problem.Empty()) return errors;
+  if (problem.Empty()) return result;
 
   ceres::Problem::EvaluateOptions evaluate;
   evaluate.parameter_blocks = problem.free_blocks();
   evaluate.num_threads = 1;
   double cost = 0.0;
   ceres::CRSMatrix jacobian;
-  if (!problem.problem().Evaluate(evaluate, &cost, nullptr, nullptr, &jacobian)) return errors;
+  if (!problem.problem().Evaluate(evaluate, &cost, nullptr, nullptr, &jacobian)) return result;
   const int n = jacobian.num_rows, p = jacobian.num_cols;
-  if (n <= p) return errors;
+  if (n <= p) return result;
 
   // JᵀJ from the sparse rows; the weak priors on dominance (fit_problem.h) are among the
   // rows, so a number the curves leave open is held by them rather than infinitely loose.
@@ -51,7 +52,7 @@ TargetErrors TargetStandardErrors(const CompiledCorpus& corpus, const std::vecto
   }
   normal = normal.selfadjointView<Eigen::Upper>();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(normal);
-  if (eigen.info() != Eigen::Success) return errors;
+  if (eigen.info() != Eigen::Success) return result;
   const Eigen::VectorXd& lambda = eigen.eigenvalues();
   const double cutoff = 1e-12 * std::max(0.0, lambda.maxCoeff());
   // σ² from the same rows: 2·cost = Σr² over n rows and p numbers.
@@ -63,26 +64,29 @@ TargetErrors TargetStandardErrors(const CompiledCorpus& corpus, const std::vecto
     column[block] = offset;
     offset += problem.problem().ParameterBlockSize(block);
   }
+  // The inverse's diagonal. A number with a share in a direction the curves do not bend
+  // at all is not determined: its error is unbounded, reported as NaN.
+  auto standard_error = [&](int j) {
+    double inverse = 0.0, unbent = 0.0;
+    for (int k = 0; k < p; ++k) {
+      const double weight = eigen.eigenvectors()(j, k);
+      if (lambda[k] > cutoff) {
+        inverse += weight * weight / lambda[k];
+      } else {
+        unbent += weight * weight;
+      }
+    }
+    return unbent < 1e-6 ? std::sqrt(variance * inverse) : std::numeric_limits<double>::quiet_NaN();
+  };
   for (auto& [viseme, per_parameter] : errors) {
     for (size_t q = 0; q < parameters; ++q) {
       const auto found = column.find(blocks->Viseme(viseme, q));
-      if (found == column.end()) continue;
-      const int j = found->second + kTarget;
-      // The inverse's diagonal. A target with a share in a direction the curves do not
-      // bend at all is not determined: its error is unbounded, reported as NaN.
-      double inverse = 0.0, unbent = 0.0;
-      for (int k = 0; k < p; ++k) {
-        const double weight = eigen.eigenvectors()(j, k);
-        if (lambda[k] > cutoff) {
-          inverse += weight * weight / lambda[k];
-        } else {
-          unbent += weight * weight;
-        }
-      }
-      if (unbent < 1e-6) per_parameter[q] = std::sqrt(variance * inverse);
+      if (found != column.end()) per_parameter[q] = standard_error(found->second + kTarget);
     }
   }
-  return errors;
+  const auto c = column.find(blocks->ExponentC());
+  if (c != column.end()) result.exponent_c_se = standard_error(c->second);
+  return result;
 }
 
 }  // namespace dvm::fit

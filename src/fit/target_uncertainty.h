@@ -6,12 +6,15 @@
 // move (an initial shorter than a video frame, say, whose dominance trades off against
 // its target) gets a large one; compare a learned target with a reference only where it
 // is small. Correlations with the other numbers count: the error is that of the target
-// with everything else fitted too, not with everything else known.
+// with everything else fitted too, not with everything else known. The exponent c gets
+// one the same way.
 //
-//   dvm::fit::TargetErrors se = dvm::fit::TargetStandardErrors(compiled, all, covered,
-//                                                             true, &blocks, {});
-//   se["g"][1];   // the `opening` target of g, MW0
+//   dvm::fit::Uncertainty u = dvm::fit::EstimateUncertainty(compiled, all, covered, true,
+//                                                           &blocks, {});
+//   u.target_se_mw["g"][1];   // the `opening` target of g, MW0
+//   u.exponent_c_se;
 
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -28,9 +31,14 @@ namespace dvm::fit {
 // there are fewer residuals than numbers).
 using TargetErrors = std::map<std::string, std::vector<double>>;
 
+struct Uncertainty {
+  TargetErrors target_se_mw;
+  double exponent_c_se = std::numeric_limits<double>::quiet_NaN();
+};
+
 // `blocks` holds the fitted model (read, not changed); `visemes` are the trained ones.
-TargetErrors TargetStandardErrors(const CompiledCorpus& corpus, const std::vector<size_t>& recordings,
-                                  const std::set<std::string>& visemes, bool closure_free,
-                                  ModelBlocks* blocks, const ProblemOptions& options);
+Uncertainty EstimateUncertainty(const CompiledCorpus& corpus, const std::vector<size_t>& recordings,
+                                const std::set<std::string>& visemes, bool closure_free,
+                                ModelBlocks* blocks, const ProblemOptions& options);
 
 }  // namespace dvm::fit

@@ -31,7 +31,7 @@ double MeanError(const FitResult& r) {
   double sum = 0.0;
   int n = 0;
   for (const std::string& v : kFinals) {
-    for (double se : r.target_se_mw.at(v)) {
+    for (double se : r.uncertainty.target_se_mw.at(v)) {
       sum += se;
       ++n;
     }
@@ -41,14 +41,20 @@ double MeanError(const FitResult& r) {
 
 // The errors say how far the learned targets are from the truth: across seeds, about 95 %
 // lie within two standard errors and about 68 % within one, as they would if the errors
-// were right (too large, and nearly all would lie within one).
+// were right (too large, and nearly all would lie within one). c too: 1.8, 0.01 and 0.09
+// of its error off in these three fits.
 TEST(TargetStandardErrors, DescribeHowFarNoisyFitsFallFromTheTruth) {
   int within = 0, within_one = 0, total = 0;
   for (uint32_t seed : {3u, 4u, 5u}) {
     const model::VisemeModel reference = testing::ReferenceModel(seed);
     const FitResult r = FitFinals(reference, 3, 0.006, 40 + seed);
+    const double c_se = r.uncertainty.exponent_c_se;
+    ASSERT_TRUE(std::isfinite(c_se) && c_se > 0.0) << "seed " << seed;
+    EXPECT_LE(std::fabs(r.model.exponent_c - reference.exponent_c), 2.5 * c_se)
+        << "seed " << seed << ": c " << r.model.exponent_c << " against " << reference.exponent_c
+        << ", se " << c_se;
     for (const std::string& v : kFinals) {
-      const std::vector<double>& se = r.target_se_mw.at(v);
+      const std::vector<double>& se = r.uncertainty.target_se_mw.at(v);
       for (size_t p = 0; p < reference.parameters.size(); ++p) {
         const std::string& name = reference.parameters[p];
         ASSERT_TRUE(std::isfinite(se[p]) && se[p] > 0.0) << v << "." << name;
@@ -79,13 +85,14 @@ TEST(TargetStandardErrors, ScaleWithNoiseAndCorpusSize) {
 TEST(TargetStandardErrors, AreWrittenWithTheModelAndOnlyForTrainedVisemes) {
   const model::VisemeModel reference = testing::ReferenceModel(7);
   const FitResult r = FitFinals(reference, 2, 0.003, 70);
-  EXPECT_EQ(r.target_se_mw.size(), kFinals.size());
-  EXPECT_EQ(r.target_se_mw.count("b"), 0u);
+  EXPECT_EQ(r.uncertainty.target_se_mw.size(), kFinals.size());
+  EXPECT_EQ(r.uncertainty.target_se_mw.count("b"), 0u);
   const std::string text = io::FormatModel(r.model);
   EXPECT_NE(text.find("\"target_se_mw\""), std::string::npos);
   const model::VisemeModel back = io::ParseModel(text, "fitted");
   ASSERT_TRUE(back.training.has_value());
   EXPECT_EQ(back.training->extra_json.count("target_se_mw"), 1u);
+  EXPECT_EQ(back.training->extra_json.count("exponent_c_se"), 1u);
   EXPECT_EQ(io::FormatModel(back), text);
 }
 
