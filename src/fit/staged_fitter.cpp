@@ -27,15 +27,16 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// {"a": {"width": 0.0012, …}, …}; null where a target is undetermined.
+// A standard error as JSON: null where it is undetermined.
+std::string ErrorJson(double se) { return std::isfinite(se) ? io::FormatNumber(se) : "null"; }
+
+// {"a": {"width": 0.0012, …}, …}.
 std::string TargetErrorsJson(const TargetErrors& errors, const std::vector<std::string>& parameters) {
   std::string json = "{";
   for (const auto& [viseme, per_parameter] : errors) {
     json += (json.size() > 1 ? ", \"" : "\"") + viseme + "\": {";
     for (size_t p = 0; p < parameters.size(); ++p) {
-      const double se = per_parameter[p];
-      json += (p > 0 ? ", \"" : "\"") + parameters[p] + "\": ";
-      json += std::isfinite(se) ? io::FormatNumber(se) : "null";
+      json += (p > 0 ? ", \"" : "\"") + parameters[p] + "\": " + ErrorJson(per_parameter[p]);
     }
     json += "}";
   }
@@ -304,15 +305,15 @@ FitResult StagedFit::Run(const model::VisemeModel& start) {
 
   std::set<std::string> covered = stage1_visemes;
   covered.insert(stage2_visemes.begin(), stage2_visemes.end());
+  FreeSet everything;
+  everything.visemes = covered;
+  everything.closure = options_.fit_closure;
+  everything.silence = everything.exponent_c = true;
+  everything.silence_anchor = false;  // the α gauge
   if (options_.joint) {
     StageSummary joint{"joint"};
     joint.frames = Frames(all);
     Progress("joint refinement");
-    FreeSet everything;
-    everything.visemes = covered;
-    everything.closure = options_.fit_closure;
-    everything.silence = everything.exponent_c = true;
-    everything.silence_anchor = false;  // the α gauge
     FitTogether(all, everything, options_.max_iterations, &joint);
     joint.rmse_mw = Rmse(all);
     result.stages.push_back(joint);
@@ -330,7 +331,7 @@ FitResult StagedFit::Run(const model::VisemeModel& start) {
   }
   result.rmse_mw = ModelSquaredError(result.model, compiled_, all).Rmse();
   result.uncertainty =
-      EstimateUncertainty(compiled_, all, covered, options_.fit_closure, &blocks_, options_.problem);
+      EstimateUncertainty(compiled_, all, AllParameters(), everything, &blocks_, options_.problem);
   result.seconds = SecondsSince(started);
 
   model::TrainingInfo info;
@@ -342,8 +343,7 @@ FitResult StagedFit::Run(const model::VisemeModel& start) {
   info.dvm_version = DVM_VERSION;
   info.viseme_rmse_mw = VisemeRmse(result.model, compiled_);
   info.extra_json["target_se_mw"] = TargetErrorsJson(result.uncertainty.target_se_mw, compiled_.parameters());
-  const double c_se = result.uncertainty.exponent_c_se;
-  info.extra_json["exponent_c_se"] = std::isfinite(c_se) ? io::FormatNumber(c_se) : "null";
+  info.extra_json["exponent_c_se"] = ErrorJson(result.uncertainty.exponent_c_se);
   info.extra_json["rounds"] = std::to_string(result.rounds);
   info.extra_json["robust_loss"] = std::string("\"") + RobustLossName(options_.problem.robust) + "\"";
   if (options_.joint) {

@@ -9,26 +9,18 @@
 namespace dvm::fit {
 
 Uncertainty EstimateUncertainty(const CompiledCorpus& corpus, const std::vector<size_t>& recordings,
-                                const std::set<std::string>& visemes, bool closure_free,
+                                const std::vector<size_t>& parameters, const FreeSet& free,
                                 ModelBlocks* blocks, const ProblemOptions& options) {
-  const size_t parameters = corpus.parameters().size();
   Uncertainty result;
   TargetErrors& errors = result.target_se_mw;
-  for (const std::string& v : visemes) {
-    errors[v].assign(parameters, std::numeric_limits<double>::quiet_NaN());
+  for (const std::string& v : free.visemes) {
+    errors[v].assign(corpus.parameters().size(), std::numeric_limits<double>::quiet_NaN());
   }
-  FreeSet free;
-  free.visemes = visemes;
-  free.closure = closure_free;
-  free.silence = free.exponent_c = true;
-  free.silence_anchor = false;  // the α gauge, as in the joint pass
-  std::vector<size_t> all(parameters);
-  for (size_t p = 0; p < parameters; ++p) all[p] = p;
   ProblemOptions plain = options;
   // The curvature of the least-squares loss itself: a robust loss would rescale rows.
   plain.robust = RobustLoss::kNone;
   plain.threads = 1;
-  FitProblem problem(corpus, recordings, all, free, blocks, plain);
+  FitProblem problem(corpus, recordings, parameters, free, blocks, plain);
   if (problem.Empty()) return result;
 
   ceres::Problem::EvaluateOptions evaluate;
@@ -79,7 +71,7 @@ Uncertainty EstimateUncertainty(const CompiledCorpus& corpus, const std::vector<
     return unbent < 1e-6 ? std::sqrt(variance * inverse) : std::numeric_limits<double>::quiet_NaN();
   };
   for (auto& [viseme, per_parameter] : errors) {
-    for (size_t q = 0; q < parameters; ++q) {
+    for (size_t q = 0; q < per_parameter.size(); ++q) {
       const auto found = column.find(blocks->Viseme(viseme, q));
       if (found != column.end()) per_parameter[q] = standard_error(found->second + kTarget);
     }

@@ -9,14 +9,13 @@
 // with everything else fitted too, not with everything else known. The exponent c gets
 // one the same way.
 //
-//   dvm::fit::Uncertainty u = dvm::fit::EstimateUncertainty(compiled, all, covered, true,
-//                                                           &blocks, {});
+//   dvm::fit::Uncertainty u = dvm::fit::EstimateUncertainty(compiled, recordings, {0, 1, 2, 3},
+//                                                           joint_set, &blocks, {});
 //   u.target_se_mw["g"][1];   // the `opening` target of g, MW0
 //   u.exponent_c_se;
 
 #include <limits>
 #include <map>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -36,9 +35,11 @@ struct Uncertainty {
   double exponent_c_se = std::numeric_limits<double>::quiet_NaN();
 };
 
-// `blocks` holds the fitted model (read, not changed); `visemes` are the trained ones.
+// The problem is FitProblem's over `recordings` and `parameters` with `free` (the joint
+// pass's set: its visemes are the ones reported); `blocks` holds the fitted model (read,
+// not changed).
 Uncertainty EstimateUncertainty(const CompiledCorpus& corpus, const std::vector<size_t>& recordings,
-                                const std::set<std::string>& visemes, bool closure_free,
+                                const std::vector<size_t>& parameters, const FreeSet& free,
                                 ModelBlocks* blocks, const ProblemOptions& options);
 
 }  // namespace dvm::fit
