@@ -8,10 +8,13 @@
 # (both from the batch cache). Each target off is listed with its standard error (the
 # model's training.target_se_mw), and the count is also given over the targets the corpus
 # pins down (standard error at most 0.01 MW0, a third of the tolerance). REF= renders both
-# corpora from another reference model (scripts/perturb-model.py makes one). Usage:
+# corpora from another reference model (scripts/perturb-model.py makes one). CRF= sets the
+# videos' H.264 quality (default 23, dvm render's; 0 is lossless), to tell what the codec
+# costs from what the tracker does. Usage:
 #   DVM=build/release/bin/dvm scripts/measure-training.sh [OUT_DIR] [SEED]
 #   python3 scripts/perturb-model.py samples/corpus/reference_model.json 5 -o /tmp/ref5.json
 #   REF=/tmp/ref5.json DVM=build/release/bin/dvm scripts/measure-training.sh out/ref5
+#   CRF=0 REF=/tmp/ref5.json DVM=build/release/bin/dvm scripts/measure-training.sh out/ref5-lossless
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dvm=${DVM:-build/release/bin/dvm}
@@ -20,7 +23,7 @@ seed=${2:-99}
 face=/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg
 ref=${REF:-samples/corpus/reference_model.json}
 render=(--model "$ref" --face "$face" --size 320x240
-        --mouth-width-px 60 --noise 2)
+        --mouth-width-px 60 --noise 2 --crf "${CRF:-23}")
 mkdir -p "$out"
 held_list="$out/held_out.txt"
 printf '%s\n' a2 o4 e2 yi3 wu2 yu1 er3 bo1 pu1 mi2 fo2 de2 tu1 ni3 lu4 ge1 ke4 he1 \
