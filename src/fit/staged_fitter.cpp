@@ -17,6 +17,7 @@
 #include "fit/model_blocks.h"
 #include "fit/model_evaluation.h"
 #include "io/curve_csv.h"
+#include "io/json_text.h"
 
 namespace dvm::fit {
 namespace {
@@ -27,16 +28,13 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// A standard error as JSON: null where it is undetermined.
-std::string ErrorJson(double se) { return std::isfinite(se) ? io::FormatNumber(se) : "null"; }
-
-// {"a": {"width": 0.0012, …}, …}.
+// {"a": {"width": 0.0012, …}, …}; null where a target is undetermined.
 std::string TargetErrorsJson(const TargetErrors& errors, const std::vector<std::string>& parameters) {
   std::string json = "{";
   for (const auto& [viseme, per_parameter] : errors) {
-    json += (json.size() > 1 ? ", \"" : "\"") + viseme + "\": {";
+    json += (json.size() > 1 ? ", " : "") + io::JsonString(viseme) + ": {";
     for (size_t p = 0; p < parameters.size(); ++p) {
-      json += (p > 0 ? ", \"" : "\"") + parameters[p] + "\": " + ErrorJson(per_parameter[p]);
+      json += (p > 0 ? ", " : "") + io::JsonString(parameters[p]) + ": " + io::JsonNumber(per_parameter[p]);
     }
     json += "}";
   }
@@ -343,9 +341,9 @@ FitResult StagedFit::Run(const model::VisemeModel& start) {
   info.dvm_version = DVM_VERSION;
   info.viseme_rmse_mw = VisemeRmse(result.model, compiled_);
   info.extra_json["target_se_mw"] = TargetErrorsJson(result.uncertainty.target_se_mw, compiled_.parameters());
-  info.extra_json["exponent_c_se"] = ErrorJson(result.uncertainty.exponent_c_se);
+  info.extra_json["exponent_c_se"] = io::JsonNumber(result.uncertainty.exponent_c_se);
   info.extra_json["rounds"] = std::to_string(result.rounds);
-  info.extra_json["robust_loss"] = std::string("\"") + RobustLossName(options_.problem.robust) + "\"";
+  info.extra_json["robust_loss"] = io::JsonString(RobustLossName(options_.problem.robust));
   if (options_.joint) {
     info.extra_json["staged"] = "{\"rmse_mw\": " + io::FormatNumber(result.staged_rmse_mw) +
                                 ", \"exponent_c\": " + io::FormatNumber(result.staged_exponent_c) + "}";

@@ -2,6 +2,7 @@
 dvm_add_library(NAME io SOURCES
   atomic_file.cpp
   curve_csv.cpp
+  json_text.cpp
   labels.cpp
   model_json.cpp
 )

@@ -10,7 +10,6 @@ dvm_add_library(NAME pipeline SOURCES
   corpus_builder.cpp
   error_text.cpp
   evaluation_report.cpp
-  json_text.cpp
   manifest.cpp
 )
 target_link_libraries(dvm_pipeline PUBLIC dvm::fit dvm::tracking dvm::audio dvm::io dvm::model

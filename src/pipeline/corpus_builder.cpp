@@ -16,7 +16,7 @@
 #include "io/labels.h"
 #include "pipeline/content_hash.h"
 #include "pipeline/error_text.h"
-#include "pipeline/json_text.h"
+#include "io/json_text.h"
 
 namespace dvm::pipeline {
 namespace fs = std::filesystem;
@@ -120,11 +120,11 @@ class Cache {
     io::WriteFileAtomically((d / "labels.TextGrid").string(), m.labels_textgrid);
     // Last: its presence says the entry is complete.
     io::WriteFileAtomically((d / "entry.json").string(),
-                            "{\"media\": " + JsonString(entry.media) +
-                                ", \"transcript\": " + JsonString(CanonicalTranscript(entry)) +
+                            "{\"media\": " + io::JsonString(entry.media) +
+                                ", \"transcript\": " + io::JsonString(CanonicalTranscript(entry)) +
                                 ", \"frames\": " + std::to_string(m.frames) +
                                 ", \"lost_frames\": " + std::to_string(m.lost_frames) +
-                                ", \"measure\": " + JsonString(kMeasureVersion) + "}\n");
+                                ", \"measure\": " + io::JsonString(kMeasureVersion) + "}\n");
   }
   void StoreFailure(const std::string& key, const std::string& reason) const {
     const fs::path d(EntryDir(key));
@@ -372,11 +372,11 @@ std::string CorpusJson(const Manifest& manifest, const BuildResult& result) {
   for (const fit::Recording& r : result.corpus.recordings) {
     for (bool v : r.valid) frames += v ? 1 : 0;
   }
-  return "{\"manifest\": " + JsonString(fs::path(manifest.path).filename().string()) +
+  return "{\"manifest\": " + io::JsonString(fs::path(manifest.path).filename().string()) +
          ", \"recordings\": " + std::to_string(result.used) +
          ", \"frames\": " + std::to_string(frames) +
          ", \"bad_lines\": " + std::to_string(result.bad_lines.size()) +
-         ", \"sha256\": " + JsonString(result.corpus_sha256) + "}";
+         ", \"sha256\": " + io::JsonString(result.corpus_sha256) + "}";
 }
 
 }  // namespace dvm::pipeline

@@ -5,14 +5,14 @@
 #include <stdexcept>
 
 #include "fit/compiled_corpus.h"
-#include "pipeline/json_text.h"
+#include "io/json_text.h"
 
 namespace dvm::pipeline {
 namespace {
 
 std::string ScoreJson(const fit::ParameterScore& s) {
-  return "{\"frames\": " + std::to_string(s.frames) + ", \"rmse_mw\": " + JsonNumber(s.rmse_mw) +
-         ", \"correlation\": " + JsonNumber(s.correlation) + "}";
+  return "{\"frames\": " + std::to_string(s.frames) + ", \"rmse_mw\": " + io::JsonNumber(s.rmse_mw) +
+         ", \"correlation\": " + io::JsonNumber(s.correlation) + "}";
 }
 
 std::string Cell(double v, int digits) {
@@ -70,34 +70,34 @@ std::string FormatEvaluationTable(const fit::EvaluationReport& report, const Bui
 std::string FormatEvaluationJson(const fit::EvaluationReport& report, const BuildResult& built,
                                  const std::string& model_path, const std::string& manifest_path) {
   std::string out = "{\n  \"format\": \"dvm-eval\", \"version\": 1,\n  \"model\": " +
-                    JsonString(model_path) + ", \"manifest\": " + JsonString(manifest_path) +
+                    io::JsonString(model_path) + ", \"manifest\": " + io::JsonString(manifest_path) +
                     ",\n  \"parameters\": [";
   for (size_t p = 0; p < report.parameters.size(); ++p) {
-    out += (p ? ", " : "") + JsonString(report.parameters[p]);
+    out += (p ? ", " : "") + io::JsonString(report.parameters[p]);
   }
   out += "],\n  \"recordings\": [";
   for (size_t i = 0; i < report.recordings.size(); ++i) {
     const fit::RecordingScore& r = report.recordings[i];
     const EntryOutcome& o = built.outcomes[built.corpus_outcomes[i]];
-    out += std::string(i ? "," : "") + "\n    {\"name\": " + JsonString(r.name) +
-           ", \"line\": " + std::to_string(o.line) + ", \"media\": " + JsonString(o.media) +
+    out += std::string(i ? "," : "") + "\n    {\"name\": " + io::JsonString(r.name) +
+           ", \"line\": " + std::to_string(o.line) + ", \"media\": " + io::JsonString(o.media) +
            ", \"frames\": " + std::to_string(r.parameters.empty() ? 0L : r.parameters[0].frames) +
-           ", \"rmse_mw\": " + JsonNumber(r.all.rmse_mw) + ",\n     \"parameters\": {";
+           ", \"rmse_mw\": " + io::JsonNumber(r.all.rmse_mw) + ",\n     \"parameters\": {";
     for (size_t p = 0; p < r.parameters.size(); ++p) {
-      out += (p ? ", " : "") + JsonString(report.parameters[p]) + ": " + ScoreJson(r.parameters[p]);
+      out += (p ? ", " : "") + io::JsonString(report.parameters[p]) + ": " + ScoreJson(r.parameters[p]);
     }
     out += "}}";
   }
   out += "\n  ],\n  \"totals\": {";
   for (size_t p = 0; p < report.totals.size(); ++p) {
-    out += (p ? ", " : "") + JsonString(report.parameters[p]) + ": " + ScoreJson(report.totals[p]);
+    out += (p ? ", " : "") + io::JsonString(report.parameters[p]) + ": " + ScoreJson(report.totals[p]);
   }
   out += "},\n  \"frames\": " + std::to_string(report.totals.empty() ? 0L : report.totals[0].frames) +
-         ", \"rmse_mw\": " + JsonNumber(report.all.rmse_mw) + ",\n  \"bad_lines\": [";
+         ", \"rmse_mw\": " + io::JsonNumber(report.all.rmse_mw) + ",\n  \"bad_lines\": [";
   for (size_t i = 0; i < built.bad_lines.size(); ++i) {
     const LineProblem& b = built.bad_lines[i];
     out += std::string(i ? "," : "") + "\n    {\"line\": " + std::to_string(b.line) +
-           ", \"media\": " + JsonString(b.media) + ", \"reason\": " + JsonString(b.reason) + "}";
+           ", \"media\": " + io::JsonString(b.media) + ", \"reason\": " + io::JsonString(b.reason) + "}";
   }
   out += std::string(built.bad_lines.empty() ? "" : "\n  ") + "]\n}\n";
   return out;

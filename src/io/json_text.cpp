@@ -1,11 +1,11 @@
-#include "pipeline/json_text.h"
+#include "io/json_text.h"
 
 #include <cmath>
 #include <cstdio>
 
 #include "io/curve_csv.h"
 
-namespace dvm::pipeline {
+namespace dvm::io {
 
 std::string JsonString(const std::string& text) {
   std::string out = "\"";
@@ -34,4 +34,4 @@ std::string JsonNumber(double value) {
   return io::FormatNumber(value);
 }
 
-}  // namespace dvm::pipeline
+}  // namespace dvm::io

@@ -4,9 +4,9 @@
 
 #include <string>
 
-namespace dvm::pipeline {
+namespace dvm::io {
 
 std::string JsonString(const std::string& text);
 std::string JsonNumber(double value);
 
-}  // namespace dvm::pipeline
+}  // namespace dvm::io
