@@ -353,10 +353,12 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
 
 // The interior's dark (or bright) mass across the gap at the centre, in px: for a thin gap
 // blur spreads the darkness but keeps its integral. Measured against the lip level just
-// outside the window on each side, so lip shading near the gap does not count. *peak
-// receives the most interior-like level (0 lip, 1 interior) of the central columns' mean
-// profile in the window: see Fit for why that, not the mass, says whether lips are closed.
-double OpeningFromMass(const Patch& patch, const Geometry& g, double* peak) {
+// outside the window on each side, so lip shading near the gap does not count. `peak` is
+// the most interior-like level (0 lip, 1 interior) of the central columns' mean profile in
+// the window, `hue_drop` the largest fall of that profile's redness (R − G)/(R + G + B)
+// below the lips' just outside it, as a share of the lips' (0 when the lips are not red
+// enough to tell): see Fit for why these, not the mass, say whether lips are closed.
+ThinGap ReadThinGap(const Patch& patch, const Geometry& g) {
   const double upper_lip = g.upper - g.inner_upper, lower_lip = g.lower - g.inner_lower;
   const double guard = std::clamp(0.6 * std::min(upper_lip, lower_lip) - 1.0, 1.0, 3.0);
   const double opening = std::max(0.0, g.inner_upper + g.inner_lower);
@@ -364,7 +366,19 @@ double OpeningFromMass(const Patch& patch, const Geometry& g, double* peak) {
   const double reach = std::max(1.0 * patch.step, 0.12 * g.half);
   const double band = 1.0;
   constexpr int kProfileSteps = 32;
-  std::vector<double> profile(kProfileSteps, 0.0), level(kProfileSteps, 0.0);
+  std::vector<double> profile(kProfileSteps, 0.0), level(kProfileSteps, 0.0), redness(kProfileSteps, 0.0);
+  // Redness is a ratio of the colour's own channels, so shading, which scales them all,
+  // leaves it; lips are near 0.25, skin 0.17, teeth and the cavity's shadow lower.
+  auto redness_at = [&patch](int i, double r) {
+    const double rr = std::clamp(r, 0.0, patch.rows - 1.001);
+    const int j = static_cast<int>(rr);
+    const double tau = rr - j;
+    const cv::Vec3b a = patch.bgr.at<cv::Vec3b>(j, i), b = patch.bgr.at<cv::Vec3b>(j + 1, i);
+    double c[3];
+    for (int k = 0; k < 3; ++k) c[k] = (1.0 - tau) * a[k] + tau * b[k];
+    return (c[2] - c[1]) / (c[0] + c[1] + c[2] + 3.0);
+  };
+  double lip_redness = 0.0;
   double total = 0.0;
   int count = 0;
   for (int i = 0; i < patch.cols; ++i) {
@@ -387,19 +401,28 @@ double OpeningFromMass(const Patch& patch, const Geometry& g, double* peak) {
       const double r = a + (b - a) * (k + 0.5) / kProfileSteps;
       profile[k] += 0.5 * (Sample(patch.t, patch.rows, i, r) + 1.0);
       level[k] += baseline;
+      redness[k] += redness_at(i, r);
     }
+    lip_redness += 0.25 * (redness_at(i, a - band_rows) + redness_at(i, a - 0.5 * band_rows) +
+                           redness_at(i, b + 0.5 * band_rows) + redness_at(i, b + band_rows));
     ++count;
   }
-  if (count == 0) {
-    *peak = 0.0;
-    return 0.0;
-  }
-  *peak = 0.0;
+  ThinGap gap;
+  if (count == 0) return gap;
+  gap.mass_px = total / count;
   for (int k = 0; k < kProfileSteps; ++k) {
     const double base = level[k] / count;
-    *peak = std::max(*peak, (profile[k] / count - base) / std::max(0.2, 1.0 - base));
+    gap.peak = std::max(gap.peak, (profile[k] / count - base) / std::max(0.2, 1.0 - base));
   }
-  return total / count;
+  // Grey or nearly grey lips (a monochrome camera, a desaturated stream) have no hue to lose.
+  constexpr double kMinLipRedness = 0.05;
+  lip_redness /= count;
+  if (lip_redness >= kMinLipRedness) {
+    for (int k = 0; k < kProfileSteps; ++k) {
+      gap.hue_drop = std::max(gap.hue_drop, (lip_redness - redness[k] / count) / lip_redness);
+    }
+  }
+  return gap;
 }
 
 double Confidence(const Patch& patch, const Geometry& g) {

@@ -21,9 +21,13 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
 // in the patch frame (u, v). See contour_refinement.cpp for the thickness model.
 cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side);
 
-// The interior's dark (or bright) mass across the gap at the centre, in px, and in *peak
-// the most interior-like level there (0 lip, 1 interior).
-double OpeningFromMass(const Patch& patch, const Geometry& g, double* peak);
+// What the central columns show of a gap too thin for the template's contours.
+struct ThinGap {
+  double mass_px = 0.0;   // the interior's dark (or bright) mass across the gap, px
+  double peak = 0.0;      // the most interior-like level there (0 lip, 1 interior)
+  double hue_drop = 0.0;  // the largest fall of redness below the lips' own there, as a share of it
+};
+ThinGap ReadThinGap(const Patch& patch, const Geometry& g);
 
 // How clearly lip colour lies inside the outer contour and skin outside it, 0 to 1.
 double Confidence(const Patch& patch, const Geometry& g);

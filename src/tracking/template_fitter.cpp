@@ -24,8 +24,10 @@ constexpr double kMaxLowerShare = 1.6;
 // A gap at least this tall has edges whose colour can be read on both sides of each.
 constexpr double kClearGapPx = 5.0;
 // Below kSmallOpeningPx, lips are open only where the gap's middle is at least this far
-// from lip to interior (see the closed-lips test in Fit).
+// from lip to interior, or has lost at least this share of the lips' redness (see the
+// closed-lips test in Fit).
 constexpr double kOpenGapPeak = 0.62;
+constexpr double kOpenGapHueDrop = 0.3;
 
 // Tries one quantity at evenly spaced values in [lo, hi] (set through `assign`) and keeps
 // the best, when better: the coordinate search alone would stop at the first ridge (a
@@ -320,15 +322,19 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     current.inner_upper_px = std::min(inner_upper, current.outer_upper_px - MinLip(current.outer_upper_px, half));
     current.inner_lower_px = std::min(inner_lower, current.outer_lower_px - MinLip(current.outer_lower_px, half));
   } else {
-    double peak = 0.0;
-    const double mass = OpeningFromMass(patch, g, &peak);
+    const ThinGap gap = ReadThinGap(patch, g);
     const double region_weight = std::clamp(opening - (kSmallOpeningPx - 1.0), 0.0, 1.0);
-    double small = region_weight * opening + (1.0 - region_weight) * mass;
+    double small = region_weight * opening + (1.0 - region_weight) * gap.mass_px;
     // Closed lips are shadowed towards their seam: darkness as broad and, by mass, as large
     // as a 1–2 px gap's on a wide mouth, but never as deep. Under a blur of σ a gap of w
     // px darkens its middle by erf(w / (2√2 σ)) of the interior's contrast (≈ 0.5 at
-    // w = 1.3 σ); the shadow of lips stays near 0.4. So a gap must reach half the contrast.
-    if (small < options_.closure_threshold_px || peak < kOpenGapPeak) small = 0.0;
+    // w = 1.3 σ); the shadow of lips stays near 0.4. So a gap must reach half the contrast,
+    // or show a colour that is not the lips': shading dims a lip but keeps its hue (the
+    // seams of closed rendered and drawn lips lose at most 0.13 of their redness), while
+    // teeth under the upper lip's shadow, about as bright as lip and so far short of half
+    // the contrast in a 2.5 px gap, lose 0.35–0.7 of it.
+    const bool open = gap.peak >= kOpenGapPeak || gap.hue_drop >= kOpenGapHueDrop;
+    if (small < options_.closure_threshold_px || !open) small = 0.0;
     const double mid = 0.5 * (g.inner_lower - g.inner_upper);
     current.inner_upper_px = 0.5 * small - mid;
     current.inner_lower_px = 0.5 * small + mid;

@@ -19,7 +19,9 @@
 // heights are finally re-measured from the central columns alone, so that a mouth whose
 // curves differ from the template family still reads right at its middle. A small opening
 // (< 3 px) is read from the interior's dark "mass" across the gap, which blur and
-// compression preserve, with a closure threshold below which the lips count as closed.
+// compression preserve, with a closure threshold below which the lips count as closed; it
+// counts as open only where its middle is far darker or brighter than lip, or has lost the
+// lips' hue (a closed seam's shadow keeps it).
 
 #include <string>
 

@@ -1,5 +1,5 @@
 // The tracker on `dvm render`'s own faces: the start finds both lips, a wide-open mouth's
-// stretched lower lip is measured.
+// stretched lower lip is measured, a thin gap showing teeth reads open.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -91,6 +91,33 @@ TEST(RenderedMouth, WideOpenMouthsStretchedLowerLipIsMeasured) {
   for (const double mw0 : {60.0, 100.0}) {
     EXPECT_LT(WideOpenError(mw0, {0.95, 0.5, 0.18, 0.42}), 0.03 * mw0) << "MW0 " << mw0;
     EXPECT_LT(WideOpenError(mw0, {1.0, 0.5, 0.16, 0.39}), 1.2) << "MW0 " << mw0 << ", thinnest lips";
+  }
+}
+
+// A mouth opening in one frame from closed to a gap of 2.3–2.6 px shows the upper teeth,
+// shaded by the lip above them to about the lip's own brightness: no darker or brighter
+// than lip by half the contrast, so the darkness test alone read it as closed lips (the
+// largest opening errors of the bench's 100 px renders; here 4 of these 16 speakers). Its
+// teeth are far less red than lip, which shading is not. The closed frames before it must
+// still read closed.
+TEST(RenderedMouth, ThinGapShowingTeethReadsOpen) {
+  const double mw0 = 100.0;
+  for (std::uint64_t speaker = 120; speaker < 136; ++speaker) {
+    render::SceneOptions scene = PlainScene(mw0, 1.0);
+    scene.speaker_seed = speaker;
+    scene.noise_sigma = 2.0;
+    render::FaceScene face(scene);
+    media::VideoFrame frame;
+    std::optional<LipTracker> tracker;
+    for (int k = 0; k < 5; ++k) {
+      const double opening = k < 4 ? 0.0 : 0.025;
+      const render::FrameTruth truth = face.Render(40.0 * k, {1.0, opening, 0.12, 0.14}, &frame);
+      if (!tracker) tracker.emplace(AroundTheMouth(truth, mw0));
+      const MouthObservation seen = tracker->Track(Image(frame));
+      ASSERT_TRUE(seen.ok) << "speaker " << speaker << " frame " << k;
+      EXPECT_NEAR(seen.measures.opening_px, truth.shape_px.opening_px, 1.0)
+          << "speaker " << speaker << " frame " << k;
+    }
   }
 }
 
