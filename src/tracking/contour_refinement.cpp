@@ -176,6 +176,7 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
 // 6 px). side = +1 for the right corner, −1 for the left; returns the tip in the patch
 // frame (u, v), v from the columns' centroids (see the end).
 cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
+  constexpr double kTipReachPx = 0.5, kTipReachShare = 0.02;
   const double tilt = g.sin_a / g.cos_a;
   const cv::Point2d corner(g.du + side * g.half * g.cos_a, g.dv + side * g.half * g.sin_a);
   // A short window (4 to 6 px): further in, a lip's own curvature and the inner corner
@@ -267,7 +268,12 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
   bounds.lo.fill(0.0);
   bounds.hi.fill(0.0);
   bounds.lo[kTip] = -0.15 * g.half - 1.0;
-  bounds.hi[kTip] = 0.15 * g.half + 1.0;
+  // Outwards, no further than blur and chroma subsampling can hide a pointed tip beyond
+  // where the template's lip colour ends: on renders the tip lies on average 0.3 px beyond
+  // it at 40 px, 0.5 at 100 and 1.1 at 160. A real mouth's lips end bluntly where they
+  // meet, and the shading of the skin fold beyond looks like more tip: unbounded, the fit
+  // went 2–3 px out at each GRID corner, 6 px wider in all than 68-point landmarks put them.
+  bounds.hi[kTip] = kTipReachPx + kTipReachShare * g.half;
   {
     // Roundness is read near what the whole contour says (the template's corner
     // bluntness, which a round-ended mouth raises to about 0.3 and a pointed one leaves

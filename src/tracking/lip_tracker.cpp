@@ -89,7 +89,7 @@ bool LipTracker::Start(const cv::Mat& bgr) {
   }
   if (best.confidence < options_.start_confidence) return false;
   colours_ = best_colours;
-  last_ = best.lips;
+  last_ = best.next;
   reference_half_width_px_ = best.lips.half_width_px;
   last_observation_ = {true, best.lips, best.measures, best.confidence};
   return true;
@@ -131,7 +131,7 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
     last_observation_ = seen;
     return seen;
   }
-  last_ = fit.lips;
+  last_ = fit.next;
   if (fit.confidence >= options_.adapt_confidence) {
     colours_.Learn(TemplateFitter::SampleColours(bgr, fit.lips), options_.colour_adaptation);
   }

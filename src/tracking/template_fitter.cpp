@@ -288,6 +288,7 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
   }
 
   // Corners, then midpoint heights, each from the columns near it alone.
+  const LipTemplate untipped = current;
   if (options_.corner_tips) {
     const Geometry before = FromParams(x);
     const cv::Point2d left = RefineCorner(patch, before, -1.0);
@@ -340,6 +341,12 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     current.inner_lower_px = 0.5 * small + mid;
   }
   result.lips = current;
+  result.next = current;
+  result.next.centre_x_px = untipped.centre_x_px;
+  result.next.centre_y_px = untipped.centre_y_px;
+  result.next.angle_rad = untipped.angle_rad;
+  result.next.half_width_px = untipped.half_width_px;
+  result.next.inner_half_width_px = std::min(current.inner_half_width_px, untipped.half_width_px);
   result.measures = Measure(current);
   result.confidence = InsideFrame(bgr, current) ? Confidence(patch, g) : 0.0;
   return result;

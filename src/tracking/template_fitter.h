@@ -40,7 +40,7 @@ struct FitOptions {
   double closure_threshold_px = 0.6;
   // Corners at the lips' tip, extrapolated from how their thickness grows near it (as a
   // renderer's truth measures them), or, false, where the template's lip colour ends (as
-  // 68-point landmark annotations place them: on GRID about 5 px narrower).
+  // 68-point landmark annotations place them: on GRID about 1.3 px narrower).
   bool corner_tips = true;
 
   bool IsValid(std::string* why) const;
@@ -48,6 +48,10 @@ struct FitOptions {
 
 struct FitResult {
   LipTemplate lips;
+  // Where the next frame's fit starts, and what its temporal prior holds: `lips` with the
+  // template's own corners rather than the tips (fed back, each frame's reach beyond the
+  // lip colour added to the last's).
+  LipTemplate next;
   MouthMeasures measures;
   double confidence = 0.0;  // 0..1: how clearly lips sit inside and skin outside the contours
   int energy_evaluations = 0;

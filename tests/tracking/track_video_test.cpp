@@ -232,5 +232,31 @@ TEST(TrackVideo, NeverLosesTheMouthOnGrid) {
   EXPECT_EQ(clips, 11);
 }
 
+// The tips reach beyond the lip colour by what blur can hide, and each frame starts from the
+// template's own corners: fed back, and unbounded on the skin's fold beyond a real mouth's
+// corner, they drifted out frame after frame (lbbc2a 10.4 px wider on average, 19.5 at
+// most; 68-point landmarks put GRID corners near the lip colour's end).
+TEST(TrackVideo, CornerTipsStayNearTheLipColoursEndOnGrid) {
+  const fs::path grid = fs::path(DVM_SHARED_MEDIA) / "grid";
+  if (!fs::exists(grid)) GTEST_SKIP() << "no shared media at " << grid;
+  for (const char* clip : {"lbbc2a.mpg", "sbia1a.mpg", "lbax4n.mpg"}) {
+    SCOPED_TRACE(clip);
+    TrackVideoOptions options;
+    options.input = (grid / clip).string();
+    const TrackVideoResult tips = TrackVideo(options);
+    options.corner_tips = false;
+    const TrackVideoResult visible = TrackVideo(options);
+    ASSERT_EQ(tips.track.frames.size(), visible.track.frames.size());
+    double sum = 0.0, widest = 0.0;
+    for (size_t k = 0; k < tips.track.frames.size(); ++k) {
+      const double wider = tips.track.frames[k].values[0] - visible.track.frames[k].values[0];
+      sum += wider;
+      widest = std::max(widest, wider);
+    }
+    EXPECT_LT(sum / static_cast<double>(tips.track.frames.size()), 2.5);
+    EXPECT_LT(widest, 4.0);
+  }
+}
+
 }  // namespace
 }  // namespace dvm::tracking
