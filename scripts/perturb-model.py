@@ -65,14 +65,24 @@ def main():
             model = json.load(f)
     except (OSError, ValueError) as e:
         sys.exit(f"perturb-model: {args.model}: {e}")
-    text = json.dumps(perturb(model, args.seed), indent=2) + "\n"
+    try:
+        text = json.dumps(perturb(model, args.seed), indent=2) + "\n"
+    except (KeyError, TypeError, AttributeError) as e:
+        sys.exit(f"perturb-model: {args.model}: not a dvm model (missing or malformed {e})")
     if args.output == "-":
         sys.stdout.write(text)
-    else:
-        tmp = args.output + ".tmp"
+        return
+    tmp = args.output + ".tmp"
+    try:
         with open(tmp, "w", encoding="utf-8") as f:
             f.write(text)
         os.replace(tmp, args.output)
+    except OSError as e:
+        try:
+            os.remove(tmp)
+        except OSError:
+            pass
+        sys.exit(f"perturb-model: cannot write {args.output}: {e.strerror or e}")
 
 
 if __name__ == "__main__":
