@@ -272,7 +272,7 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
   // where the template's lip colour ends: on renders the tip lies on average 0.3 px beyond
   // it at 40 px, 0.5 at 100 and 1.1 at 160. A real mouth's lips end bluntly where they
   // meet, and the shading of the skin fold beyond looks like more tip: unbounded, the fit
-  // went 2–3 px out at each GRID corner, 6 px wider in all than 68-point landmarks put them.
+  // went 2–3 px out at each GRID corner.
   bounds.hi[kTip] = kTipReachPx + kTipReachShare * g.half;
   {
     // Roundness is read near what the whole contour says (the template's corner
