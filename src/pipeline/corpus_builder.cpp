@@ -13,10 +13,10 @@
 #include "audio/segment_recording.h"
 #include "io/atomic_file.h"
 #include "io/curve_csv.h"
+#include "io/json_text.h"
 #include "io/labels.h"
 #include "pipeline/content_hash.h"
 #include "pipeline/error_text.h"
-#include "io/json_text.h"
 
 namespace dvm::pipeline {
 namespace fs = std::filesystem;

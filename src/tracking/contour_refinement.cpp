@@ -22,18 +22,24 @@ void CentralColumns(const Patch& patch, const Geometry& g, Curve curve, std::vec
   }
 }
 
+// The patch's colour in `column` at fractional row r (clamped to the patch), linearly
+// interpolated down the column.
+cv::Vec3d ColourAt(const Patch& patch, int column, double r) {
+  r = std::clamp(r, 0.0, patch.rows - 1.001);
+  const int j = static_cast<int>(r);
+  const double tau = r - j;
+  const cv::Vec3b a = patch.bgr.at<cv::Vec3b>(j, column);
+  const cv::Vec3b b = patch.bgr.at<cv::Vec3b>(std::min(j + 1, patch.rows - 1), column);
+  cv::Vec3d colour;
+  for (int k = 0; k < 3; ++k) colour[k] = (1.0 - tau) * a[k] + tau * b[k];
+  return colour;
+}
+
 // The mean colour of the central columns at v offset `t` (px) from curve + shift.
 cv::Vec3d ProfileColour(const Patch& patch, const std::vector<int>& columns,
                         const std::vector<double>& rows, double t) {
   cv::Vec3d sum(0, 0, 0);
-  for (size_t c = 0; c < columns.size(); ++c) {
-    const double r = std::clamp(rows[c] + t / patch.step, 0.0, patch.rows - 1.001);
-    const int j = static_cast<int>(r);
-    const double tau = r - j;
-    const cv::Vec3b a = patch.bgr.at<cv::Vec3b>(j, columns[c]);
-    const cv::Vec3b b = patch.bgr.at<cv::Vec3b>(std::min(j + 1, patch.rows - 1), columns[c]);
-    for (int k = 0; k < 3; ++k) sum[k] += (1.0 - tau) * a[k] + tau * b[k];
-  }
+  for (size_t c = 0; c < columns.size(); ++c) sum += ColourAt(patch, columns[c], rows[c] + t / patch.step);
   return sum * (1.0 / static_cast<double>(columns.size()));
 }
 
@@ -376,12 +382,7 @@ ThinGap ReadThinGap(const Patch& patch, const Geometry& g) {
   // Redness is a ratio of the colour's own channels, so shading, which scales them all,
   // leaves it; lips are near 0.25, skin 0.17, teeth and the cavity's shadow lower.
   auto redness_at = [&patch](int i, double r) {
-    const double rr = std::clamp(r, 0.0, patch.rows - 1.001);
-    const int j = static_cast<int>(rr);
-    const double tau = rr - j;
-    const cv::Vec3b a = patch.bgr.at<cv::Vec3b>(j, i), b = patch.bgr.at<cv::Vec3b>(j + 1, i);
-    double c[3];
-    for (int k = 0; k < 3; ++k) c[k] = (1.0 - tau) * a[k] + tau * b[k];
+    const cv::Vec3d c = ColourAt(patch, i, r);
     return (c[2] - c[1]) / (c[0] + c[1] + c[2] + 3.0);
   };
   double lip_redness = 0.0;
