@@ -1,6 +1,7 @@
 #include "tracking/contour_refinement.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -41,6 +42,37 @@ cv::Vec3d ProfileColour(const Patch& patch, const std::vector<int>& columns,
   cv::Vec3d sum(0, 0, 0);
   for (size_t c = 0; c < columns.size(); ++c) sum += ColourAt(patch, columns[c], rows[c] + t / patch.step);
   return sum * (1.0 / static_cast<double>(columns.size()));
+}
+
+// Φ(z) and φ(z) of the standard normal, tabulated over |z| ≤ 8 and interpolated:
+// FitNarrowGap needs tens of thousands of each per frame.
+class NormalTable {
+ public:
+  NormalTable() {
+    for (int k = 0; k < kSize; ++k) {
+      const double z = -kReach + static_cast<double>(k) / kPerUnit;
+      cdf_[k] = 0.5 * std::erfc(-z / std::sqrt(2.0));
+      pdf_[k] = std::exp(-0.5 * z * z) / std::sqrt(2.0 * 3.14159265358979323846);
+    }
+  }
+  void At(double z, double* cdf, double* pdf) const {
+    const double f = (std::clamp(z, -kReach, kReach) + kReach) * kPerUnit;
+    const int k = std::min(kSize - 2, static_cast<int>(f));
+    const double w = f - k;
+    *cdf = cdf_[k] + w * (cdf_[k + 1] - cdf_[k]);
+    *pdf = pdf_[k] + w * (pdf_[k + 1] - pdf_[k]);
+  }
+
+ private:
+  static constexpr double kReach = 8.0;
+  static constexpr int kPerUnit = 128;
+  static constexpr int kSize = static_cast<int>(2 * kReach) * kPerUnit + 1;
+  std::array<double, kSize> cdf_{}, pdf_{};
+};
+
+const NormalTable& Normal() {
+  static const NormalTable table;
+  return table;
 }
 
 }  // namespace
@@ -168,6 +200,131 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
   }
   const double limit = std::max(2.5, lip_px);
   *rows_shift = std::clamp(shift, -limit, limit) / patch.step;
+  return true;
+}
+
+// A gap a few px tall is too narrow for RefineGapEdge: what lies 1.5 px inside an edge
+// is already the blur of the teeth under the upper lip with the dark below them, and the
+// lips darken towards the gap. Both that read and the scores put the lower edge 1–2 px
+// into the lower lip (at 4.8 px of a 160 px render, +2.2 px of opening). So the central
+// columns' pixels across the whole gap are fitted at once by a model of what is there:
+// the upper lip (a colour and a linear shading ramp), an interior of two parts (the
+// first with a ramp from the upper edge to the second's: teeth shaded by the lip above
+// them), the lower lip (a colour and a ramp), every step blurred by one Gaussian of σ.
+// Given the three edges and σ the colours are linear, so a trial is a 7×7 least-squares
+// solve for the three channels; edges and σ come from scans. The scores err only outward
+// (their zero crossing sits on the lip side of the edge), so the lip edges move only
+// inward, by at most kMovePx, and the interior's own edge keeps kPartPx from both so a
+// uniform interior cannot fold it into a lip edge.
+bool FitNarrowGap(const Patch& patch, const Geometry& g, double* upper_shift_px, double* lower_shift_px) {
+  constexpr double kMovePx = 1.5, kPartPx = 1.0, kLipReachPx = 3.0;
+  const double reach_u = std::min(kLipReachPx, 0.6 * (g.upper - g.inner_upper));
+  const double reach_l = std::min(kLipReachPx, 0.6 * (g.lower - g.inner_lower));
+  const double reach = std::max(1.0 * patch.step, 0.12 * g.half);
+  const double opening = g.inner_upper + g.inner_lower;
+  if (opening < 2.0 * kPartPx) return false;
+  struct Column {
+    int i;
+    double top, bottom;  // v (px) of the inner contours
+  };
+  std::vector<Column> columns;
+  for (int i = 0; i < patch.cols; ++i) {
+    double local_u;
+    const double top = ColumnV(g, Curve::kInnerUpper, patch.U(i), &local_u);
+    if (std::abs(local_u) <= reach) columns.push_back({i, top, ColumnV(g, Curve::kInnerLower, patch.U(i), nullptr)});
+  }
+  struct Sample {
+    double v;
+    const Column* column;
+    cv::Vec3d colour;
+  };
+  std::vector<Sample> samples;
+  for (const Column& column : columns) {
+    const int j0 = std::max(0, static_cast<int>(std::ceil(patch.Row(column.top - reach_u))));
+    const int j1 = std::min(patch.rows - 1, static_cast<int>(std::floor(patch.Row(column.bottom + reach_l))));
+    for (int j = j0; j <= j1; ++j) {
+      const cv::Vec3b c = patch.bgr.at<cv::Vec3b>(j, column.i);
+      samples.push_back({(j - patch.cj) * patch.step, &column, cv::Vec3d(c[0], c[1], c[2])});
+    }
+  }
+  constexpr int kBasis = 7;
+  if (samples.size() < 4 * kBasis) return false;
+  double colour_energy = 0.0;
+  for (const Sample& sample : samples) colour_energy += sample.colour.dot(sample.colour);
+
+  // upper, lower: the lip edges' shifts (px, down positive); part: the interior's own
+  // edge from the gap's middle (px); sigma: the blur (px).
+  struct Model {
+    double upper = 0.0, lower = 0.0, part = 0.0, sigma = 1.0;
+  };
+  // The squared residual of the best colours for `m`.
+  auto residual = [&](const Model& m) {
+    cv::Matx<double, kBasis, kBasis> normal = cv::Matx<double, kBasis, kBasis>::zeros();
+    cv::Matx<double, kBasis, 3> moments = cv::Matx<double, kBasis, 3>::zeros();
+    const NormalTable& normal_table = Normal();
+    const double inv = 1.0 / m.sigma;
+    for (const Sample& sample : samples) {
+      const double top = sample.column->top + m.upper, bottom = sample.column->bottom + m.lower;
+      const double part = 0.5 * (sample.column->top + sample.column->bottom) + m.part;
+      const double d1 = sample.v - top, d2 = sample.v - part, d3 = sample.v - bottom;
+      double c1, p1, c2, p2, c3, p3;
+      normal_table.At(d1 * inv, &c1, &p1);
+      normal_table.At(d2 * inv, &c2, &p2);
+      normal_table.At(d3 * inv, &c3, &p3);
+      // Blurred max(d, 0) is d·Φ + σ·φ; blurred min(d, 0) is that minus d.
+      const double ramp1 = d1 * c1 + m.sigma * p1, ramp2 = d2 * c2 + m.sigma * p2;
+      const double basis[kBasis] = {1.0, ramp1 - d1, c1, ramp1 - ramp2, c2, c3, d3 * c3 + m.sigma * p3};
+      for (int r = 0; r < kBasis; ++r) {
+        for (int k = r; k < kBasis; ++k) normal(r, k) += basis[r] * basis[k];
+        for (int ch = 0; ch < 3; ++ch) moments(r, ch) += basis[r] * sample.colour[ch];
+      }
+    }
+    for (int r = 0; r < kBasis; ++r) {
+      normal(r, r) += 1e-3;
+      for (int k = 0; k < r; ++k) normal(r, k) = normal(k, r);
+    }
+    const cv::Matx<double, kBasis, 3> colours = normal.solve(moments, cv::DECOMP_CHOLESKY);
+    double explained = 0.0;
+    for (int r = 0; r < kBasis; ++r) {
+      for (int ch = 0; ch < 3; ++ch) explained += colours(r, ch) * moments(r, ch);
+    }
+    return colour_energy - explained;
+  };
+  auto allowed = [&](const Model& m) {
+    const double part = 0.5 * opening + m.part;  // from the template's upper edge
+    return m.upper >= 0.0 && m.upper <= kMovePx && m.lower <= 0.0 && m.lower >= -kMovePx &&
+           part >= m.upper + kPartPx && part <= opening + m.lower - kPartPx;
+  };
+  Model best;
+  double least = residual(best);
+  auto scan = [&](double Model::*field, double from, double to, double step) {
+    for (double value = from; value <= to + 1e-9; value += step) {
+      Model trial = best;
+      trial.*field = value;
+      if (!allowed(trial)) continue;
+      const double r = residual(trial);
+      if (r < least) {
+        least = r;
+        best = trial;
+      }
+    }
+  };
+  // Coarse, then fine: the edges trade against each other and against σ, so each is
+  // scanned again once the others have moved.
+  scan(&Model::sigma, 0.5, 2.0, 0.25);
+  for (int sweep = 0; sweep < 2; ++sweep) {
+    scan(&Model::upper, 0.0, kMovePx, 0.125);
+    scan(&Model::lower, -kMovePx, 0.0, 0.125);
+    scan(&Model::part, -0.5 * opening, 0.5 * opening, 0.25);
+    scan(&Model::sigma, std::max(0.4, best.sigma - 0.3), best.sigma + 0.3, 0.1);
+  }
+  for (int sweep = 0; sweep < 2; ++sweep) {
+    scan(&Model::upper, best.upper - 0.125, best.upper + 0.125, 0.025);
+    scan(&Model::lower, best.lower - 0.125, best.lower + 0.125, 0.025);
+    scan(&Model::part, best.part - 0.2, best.part + 0.2, 0.05);
+  }
+  *upper_shift_px = best.upper;
+  *lower_shift_px = best.lower;
   return true;
 }
 
@@ -424,7 +581,8 @@ ThinGap ReadThinGap(const Patch& patch, const Geometry& g) {
   // Grey or nearly grey lips (a monochrome camera, a desaturated stream) have no hue to lose.
   constexpr double kMinLipRedness = 0.05;
   lip_redness /= count;
-  if (lip_redness >= kMinLipRedness) {
+  gap.hue_known = lip_redness >= kMinLipRedness;
+  if (gap.hue_known) {
     for (int k = 0; k < kProfileSteps; ++k) {
       gap.hue_drop = std::max(gap.hue_drop, (lip_redness - redness[k] / count) / lip_redness);
     }

@@ -17,15 +17,21 @@ double RefineCentre(const Patch& patch, const Geometry& g, Curve curve, const Fi
 // little contrast to read. See contour_refinement.cpp.
 bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* rows_shift);
 
+// The v shifts (px, down positive) of the inner upper and lower contours' midpoints that
+// fit a blurred model of the central columns' colours across a gap a few px tall; false
+// when the gap or the pixels are too few to fit. See contour_refinement.cpp.
+bool FitNarrowGap(const Patch& patch, const Geometry& g, double* upper_shift_px, double* lower_shift_px);
+
 // A corner re-measured from the columns near it alone (side = +1 right, −1 left): the tip
 // in the patch frame (u, v). See contour_refinement.cpp for the thickness model.
 cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side);
 
 // What the central columns show of a gap too thin for the template's contours.
 struct ThinGap {
-  double mass_px = 0.0;   // the interior's dark (or bright) mass across the gap, px
-  double peak = 0.0;      // the most interior-like level there (0 lip, 1 interior)
-  double hue_drop = 0.0;  // the largest fall of redness below the lips' own there, as a share of it
+  double mass_px = 0.0;    // the interior's dark (or bright) mass across the gap, px
+  double peak = 0.0;       // the most interior-like level there (0 lip, 1 interior)
+  double hue_drop = 0.0;   // the largest fall of redness below the lips' own there, as a share of it
+  bool hue_known = false;  // the lips are red enough for hue_drop to say anything
 };
 ThinGap ReadThinGap(const Patch& patch, const Geometry& g);
 

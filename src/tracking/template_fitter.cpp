@@ -21,13 +21,24 @@ namespace {
 constexpr double kMaxUpperShare = 1.0;
 constexpr double kMaxLowerShare = 1.6;
 
-// A gap at least this tall has edges whose colour can be read on both sides of each.
+// A gap at least this tall has edges whose colour can be read on both sides of each...
 constexpr double kClearGapPx = 5.0;
+// ...but below this share of the width its edges come from a model of the whole gap.
+constexpr double kNarrowGapShare = 0.12;
 // Below kSmallOpeningPx, lips are open only where the gap's middle is at least this far
-// from lip to interior, or has lost at least this share of the lips' redness (see the
+// from lip to interior (kKeptHuePeak where it has kept the lips' redness within
+// kKeptHueDrop), or has lost at least kOpenGapHueDrop of that redness (see the
 // closed-lips test in Fit).
 constexpr double kOpenGapPeak = 0.62;
+constexpr double kKeptHuePeak = 0.70;
+constexpr double kKeptHueDrop = 0.1;
 constexpr double kOpenGapHueDrop = 0.3;
+
+// The closed-lips test of Fit on what the central columns show of a thin gap.
+bool ThinGapIsOpen(const ThinGap& gap) {
+  const double needed = gap.hue_known && gap.hue_drop < kKeptHueDrop ? kKeptHuePeak : kOpenGapPeak;
+  return gap.peak >= needed || gap.hue_drop >= kOpenGapHueDrop;
+}
 
 // Tries one quantity at evenly spaced values in [lo, hi] (set through `assign`) and keeps
 // the best, when better: the coordinate search alone would stop at the first ridge (a
@@ -311,14 +322,28 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
   current.outer_lower_px = std::max(kMinHeightPx, g.lower + lower_shift * g.cos_a);
   double opening = std::max(0.0, g.inner_upper + g.inner_lower);
   if (opening >= kSmallOpeningPx) {
-    // A clear gap's edges from colour (see RefineGapEdge), else from the scores.
-    auto shift = [&](Curve curve) {
-      double rows = 0.0;
-      if (opening >= kClearGapPx && RefineGapEdge(patch, g, curve, &rows)) return rows;
-      return RefineCentre(patch, g, curve, options_);
-    };
-    const double inner_upper = g.inner_upper - shift(Curve::kInnerUpper) * patch.step * g.cos_a;
-    const double inner_lower = g.inner_lower + shift(Curve::kInnerLower) * patch.step * g.cos_a;
+    // A narrow gap's edges from a model of its colours (see FitNarrowGap); a clear gap's
+    // from the colour edges (see RefineGapEdge); else from the scores.
+    double inner_upper, inner_lower, upper_px = 0.0, lower_px = 0.0;
+    if (opening < kNarrowGapShare * 2.0 * g.half && FitNarrowGap(patch, g, &upper_px, &lower_px)) {
+      inner_upper = g.inner_upper - upper_px * g.cos_a;
+      inner_lower = g.inner_lower + lower_px * g.cos_a;
+      // Fitted thinner than kSmallOpeningPx, it takes the closed-lips test below: a closed
+      // mouth's dark seam (GRID's lbbc2a at rest) otherwise read 2–3.6 px open.
+      if (inner_upper + inner_lower < kSmallOpeningPx && !ThinGapIsOpen(ReadThinGap(patch, g))) {
+        const double mid = 0.5 * (inner_lower - inner_upper);
+        inner_upper = -mid;
+        inner_lower = mid;
+      }
+    } else {
+      auto shift = [&](Curve curve) {
+        double rows = 0.0;
+        if (opening >= kClearGapPx && RefineGapEdge(patch, g, curve, &rows)) return rows;
+        return RefineCentre(patch, g, curve, options_);
+      };
+      inner_upper = g.inner_upper - shift(Curve::kInnerUpper) * patch.step * g.cos_a;
+      inner_lower = g.inner_lower + shift(Curve::kInnerLower) * patch.step * g.cos_a;
+    }
     const double half = current.half_width_px;
     current.inner_upper_px = std::min(inner_upper, current.outer_upper_px - MinLip(current.outer_upper_px, half));
     current.inner_lower_px = std::min(inner_lower, current.outer_lower_px - MinLip(current.outer_lower_px, half));
@@ -333,9 +358,10 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     // or show a colour that is not the lips': shading dims a lip but keeps its hue (the
     // seams of closed rendered and drawn lips lose at most 0.13 of their redness), while
     // teeth under the upper lip's shadow, about as bright as lip and so far short of half
-    // the contrast in a 2.5 px gap, lose 0.35–0.7 of it.
-    const bool open = gap.peak >= kOpenGapPeak || gap.hue_drop >= kOpenGapHueDrop;
-    if (small < options_.closure_threshold_px || !open) small = 0.0;
+    // the contrast in a 2.5 px gap, lose 0.35–0.7 of it. A seam that keeps the lips' hue
+    // may still reach 0.69 (the photo render's, under its light), so a gap that keeps it
+    // must be deeper: a dark gap without teeth reaches 0.7 once about 2σ wide.
+    if (small < options_.closure_threshold_px || !ThinGapIsOpen(gap)) small = 0.0;
     const double mid = 0.5 * (g.inner_lower - g.inner_upper);
     current.inner_upper_px = 0.5 * small - mid;
     current.inner_lower_px = 0.5 * small + mid;

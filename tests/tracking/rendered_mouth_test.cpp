@@ -1,5 +1,6 @@
 // The tracker on `dvm render`'s own faces: the start finds both lips, a wide-open mouth's
-// stretched lower lip is measured, a thin gap showing teeth reads open.
+// stretched lower lip is measured, a thin gap showing teeth reads open, a narrow gap's
+// edges are not read into the lips.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,6 +23,14 @@ render::SceneOptions PlainScene(double mw0, double blur_sigma_px) {
   scene.width_px = static_cast<int>(2.4 * mw0) & ~1;
   scene.height_px = static_cast<int>(1.8 * mw0) & ~1;
   scene.blur_sigma_px = blur_sigma_px;
+  return scene;
+}
+
+// PlainScene with speaker `speaker`'s look and noise of 2 grey levels.
+render::SceneOptions SpeakerScene(double mw0, double blur_sigma_px, std::uint64_t speaker) {
+  render::SceneOptions scene = PlainScene(mw0, blur_sigma_px);
+  scene.speaker_seed = speaker;
+  scene.noise_sigma = 2.0;
   return scene;
 }
 
@@ -103,10 +112,7 @@ TEST(RenderedMouth, WideOpenMouthsStretchedLowerLipIsMeasured) {
 TEST(RenderedMouth, ThinGapShowingTeethReadsOpen) {
   const double mw0 = 100.0;
   for (std::uint64_t speaker = 120; speaker < 136; ++speaker) {
-    render::SceneOptions scene = PlainScene(mw0, 1.0);
-    scene.speaker_seed = speaker;
-    scene.noise_sigma = 2.0;
-    render::FaceScene face(scene);
+    render::FaceScene face(SpeakerScene(mw0, 1.0, speaker));
     media::VideoFrame frame;
     std::optional<LipTracker> tracker;
     for (int k = 0; k < 5; ++k) {
@@ -118,6 +124,41 @@ TEST(RenderedMouth, ThinGapShowingTeethReadsOpen) {
       EXPECT_NEAR(seen.measures.opening_px, truth.shape_px.opening_px, 1.0)
           << "speaker " << speaker << " frame " << k;
     }
+  }
+}
+
+// Gaps of 4–8 px show the upper teeth, the dark below them and lips shaded towards the
+// gap, all blurred together. The scores and the colour-edge read put the lower edge 1–2 px
+// into the lower lip: openings read 1.4–2.0 px too wide at 100 px (blur 1.0) and 1.1–2.2
+// px at 160 px (blur 1.2), the largest errors of the bench's moving renders. Fitted as one
+// blurred model of the whole gap, they read within a few tenths of a px.
+TEST(RenderedMouth, NarrowGapIsMeasuredAcrossTheWholeGap) {
+  struct Case {
+    double mw0, blur, opening_mw;
+  };
+  for (const Case& c : {Case{100, 1.0, 0.04}, Case{100, 1.0, 0.05}, Case{100, 1.0, 0.065}, Case{160, 1.2, 0.03},
+                        Case{160, 1.2, 0.04}, Case{160, 1.2, 0.05}}) {
+    double signed_sum = 0.0, absolute_sum = 0.0;
+    int count = 0;
+    for (std::uint64_t speaker = 120; speaker < 126; ++speaker) {
+      render::FaceScene face(SpeakerScene(c.mw0, c.blur, speaker));
+      media::VideoFrame frame;
+      std::optional<LipTracker> tracker;
+      for (int k = 0; k < 7; ++k) {
+        const double f = std::min(1.0, k / 4.0);
+        const render::FrameTruth truth = face.Render(40.0 * k, {1.0, f * c.opening_mw, 0.13, 0.16}, &frame);
+        if (!tracker) tracker.emplace(AroundTheMouth(truth, c.mw0));
+        const MouthObservation seen = tracker->Track(Image(frame));
+        ASSERT_TRUE(seen.ok) << "MW0 " << c.mw0 << " speaker " << speaker << " frame " << k;
+        if (k < 5) continue;
+        const double error = seen.measures.opening_px - truth.shape_px.opening_px;
+        signed_sum += error;
+        absolute_sum += std::abs(error);
+        ++count;
+      }
+    }
+    EXPECT_LT(std::abs(signed_sum / count), 0.5) << "MW0 " << c.mw0 << ", opening " << c.opening_mw << " MW0";
+    EXPECT_LT(absolute_sum / count, 0.6) << "MW0 " << c.mw0 << ", opening " << c.opening_mw << " MW0";
   }
 }
 
