@@ -220,18 +220,20 @@ bool FitNarrowGap(const Patch& patch, const Geometry& g, double* upper_shift_px,
   constexpr double kMovePx = 1.5, kPartPx = 1.0, kLipReachPx = 3.0;
   const double reach_u = std::min(kLipReachPx, 0.6 * (g.upper - g.inner_upper));
   const double reach_l = std::min(kLipReachPx, 0.6 * (g.lower - g.inner_lower));
-  const double reach = std::max(1.0 * patch.step, 0.12 * g.half);
   const double opening = g.inner_upper + g.inner_lower;
   if (opening < 2.0 * kPartPx) return false;
   struct Column {
     int i;
-    double top, bottom;  // v (px) of the inner contours
+    double top, bottom, middle;  // v (px) of the inner contours and halfway between them
   };
+  std::vector<int> central;
+  std::vector<double> rows;  // patch rows of the upper contour; the fit below works in v
+  CentralColumns(patch, g, Curve::kInnerUpper, &central, &rows);
   std::vector<Column> columns;
-  for (int i = 0; i < patch.cols; ++i) {
-    double local_u;
-    const double top = ColumnV(g, Curve::kInnerUpper, patch.U(i), &local_u);
-    if (std::abs(local_u) <= reach) columns.push_back({i, top, ColumnV(g, Curve::kInnerLower, patch.U(i), nullptr)});
+  for (const int i : central) {
+    const double top = ColumnV(g, Curve::kInnerUpper, patch.U(i), nullptr);
+    const double bottom = ColumnV(g, Curve::kInnerLower, patch.U(i), nullptr);
+    columns.push_back({i, top, bottom, 0.5 * (top + bottom)});
   }
   struct Sample {
     double v;
@@ -265,7 +267,7 @@ bool FitNarrowGap(const Patch& patch, const Geometry& g, double* upper_shift_px,
     const double inv = 1.0 / m.sigma;
     for (const Sample& sample : samples) {
       const double top = sample.column->top + m.upper, bottom = sample.column->bottom + m.lower;
-      const double part = 0.5 * (sample.column->top + sample.column->bottom) + m.part;
+      const double part = sample.column->middle + m.part;
       const double d1 = sample.v - top, d2 = sample.v - part, d3 = sample.v - bottom;
       double c1, p1, c2, p2, c3, p3;
       normal_table.At(d1 * inv, &c1, &p1);
