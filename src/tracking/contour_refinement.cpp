@@ -480,11 +480,15 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
   // Positive kTip moves the tip outwards (d is measured inwards from the old tip).
   const double u = corner.x + side * x[kTip];
   const double on_line = corner.y + (u - corner.x) * tilt;
-  // The tip's v from the centroids of the columns inside it (a mouth whose lower lip
-  // leaves the corner more steeply than its upper has its tip above the band's middle).
-  // Both lips' extents grow alike from the tip, pointed or round, so a column's centroid
-  // is off the tip by a fixed share of its thickness: fitted on the thickness, weighted
-  // by it, the line's value at zero thickness is the tip's (at most 2 px off the line).
+  // The tip's v from the middles of the columns inside it (a mouth whose lower lip leaves
+  // the corner more steeply than its upper has its tip above the band's middle). A
+  // column's middle is halfway between where its cover first and last crosses ½, not its
+  // cover-weighted centroid: a shaded upper lip scores less lip-like than the lower one,
+  // which pulled the centroid down (the photo render's corner line 0.2–0.6 px low, its
+  // rounded "u" reading 0.6–1.6 px too much upper lip). Both lips' extents grow alike
+  // from the tip, pointed or round, so a column's middle is off the tip by a fixed share
+  // of its thickness: fitted on the thickness, weighted by it, the line's value at zero
+  // thickness is the tip's (at most 2 px off the line).
   // What skin scores leak into the band, row by row, is measured on the columns beyond
   // the tip; a column's own coverage c then shows as c + (1 − c)·leak.
   std::vector<double> leak(band_rows, 0.0);
@@ -496,17 +500,25 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
   }
   for (double& l : leak) l = leak_n > 0 ? std::clamp(l / leak_n, 0.0, 0.8) : 0.0;
   double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+  std::vector<double> c(band_rows);
   for (size_t k = 0; k < n; ++k) {
     if (mass[k] < 0.5) continue;
-    double own = 0.0, moment = 0.0;
+    double own = 0.0;
+    int top = -1, bottom = -1;  // the first and last rows covered at least ½
     for (int t = 0; t < band_rows; ++t) {
-      const double c = std::max(0.0, (coverage[k][t] - leak[t]) / (1.0 - leak[t]));
-      own += c;
-      moment += c * (t - band_above) * patch.step;
+      c[t] = std::max(0.0, (coverage[k][t] - leak[t]) / (1.0 - leak[t]));
+      own += c[t];
+      if (c[t] >= 0.5) {
+        if (top < 0) top = t;
+        bottom = t;
+      }
     }
-    if (own < 0.5 / patch.step) continue;
+    if (own < 0.5 / patch.step || top < 0) continue;
+    double top_v = top, bottom_v = bottom;  // the ½ crossings, interpolated
+    if (top > 0) top_v -= (c[top] - 0.5) / std::max(1e-9, c[top] - c[top - 1]);
+    if (bottom + 1 < band_rows) bottom_v += (c[bottom] - 0.5) / std::max(1e-9, c[bottom] - c[bottom + 1]);
     const double thick = mass[k], w = mass[k];
-    const double y = moment / own;
+    const double y = (0.5 * (top_v + bottom_v) - band_above) * patch.step;
     sw += w;
     sx += w * thick;
     sy += w * y;

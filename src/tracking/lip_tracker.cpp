@@ -71,7 +71,7 @@ bool LipTracker::Start(const cv::Mat& bgr) {
     FitResult fit;
     for (int round = 0; round < kStartRounds; ++round) {
       fit = fitter_.Fit(bgr, colours, lips, nullptr);
-      lips = fit.lips;
+      lips = fit.next;
       colours.Learn(TemplateFitter::SampleColours(bgr, lips), 1.0);
     }
     fit = fitter_.Fit(bgr, colours, lips, nullptr);
@@ -133,7 +133,7 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
   }
   last_ = fit.next;
   if (fit.confidence >= options_.adapt_confidence) {
-    colours_.Learn(TemplateFitter::SampleColours(bgr, fit.lips), options_.colour_adaptation);
+    colours_.Learn(TemplateFitter::SampleColours(bgr, fit.next), options_.colour_adaptation);
   }
   last_observation_ = seen;
   return seen;

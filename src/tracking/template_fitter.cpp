@@ -309,7 +309,12 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
       x[kLeftV] = left.y;
       x[kRightU] = right.x;
       x[kRightV] = right.y;
-      const Geometry after = FromParams(x);
+      Geometry after = FromParams(x);
+      // The inner contours stay where the search put them in the image (the outer ones do
+      // by construction: kTopV and kBottomV are not relative to the corner line).
+      const double seam = before.dv + x[kInnerMid] * before.cos_a;
+      x[kInnerMid] = (seam - after.dv) / after.cos_a;
+      after = FromParams(x);
       const double keep = after.half;
       x[kInnerHalf] = std::min(x[kInnerHalf], keep);
       current = ToTemplate(x, patch);
@@ -373,6 +378,17 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
   result.next.angle_rad = untipped.angle_rad;
   result.next.half_width_px = untipped.half_width_px;
   result.next.inner_half_width_px = std::min(current.inner_half_width_px, untipped.half_width_px);
+  {
+    // The heights were measured from the tipped corner line; re-expressed about the
+    // untipped centre, so the next frame's template puts every edge where it was found.
+    const double nx = -std::sin(untipped.angle_rad), ny = std::cos(untipped.angle_rad);
+    const double drop = (current.centre_x_px - untipped.centre_x_px) * nx +
+                        (current.centre_y_px - untipped.centre_y_px) * ny;
+    result.next.outer_upper_px = std::max(kMinHeightPx, current.outer_upper_px - drop);
+    result.next.outer_lower_px = std::max(kMinHeightPx, current.outer_lower_px + drop);
+    result.next.inner_upper_px = current.inner_upper_px - drop;
+    result.next.inner_lower_px = current.inner_lower_px + drop;
+  }
   result.measures = Measure(current);
   result.confidence = InsideFrame(bgr, current) ? Confidence(patch, g) : 0.0;
   return result;

@@ -48,9 +48,10 @@ struct FitOptions {
 
 struct FitResult {
   LipTemplate lips;
-  // Where the next frame's fit starts, and what its temporal prior holds: `lips` with the
-  // template's own corners rather than the tips (fed back, each frame's reach beyond the
-  // lip colour added to the last's).
+  // Where the next frame's fit starts, what its temporal prior holds and where the colour
+  // model learns from: `lips` with the template's own corners rather than the tips (fed
+  // back, each frame's reach beyond the lip colour added to the last's), its heights
+  // re-expressed about that corner line so every contour stays where it was measured.
   LipTemplate next;
   MouthMeasures measures;
   double confidence = 0.0;  // 0..1: how clearly lips sit inside and skin outside the contours

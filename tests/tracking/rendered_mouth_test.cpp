@@ -1,10 +1,11 @@
 // The tracker on `dvm render`'s own faces: the start finds both lips, a wide-open mouth's
 // stretched lower lip is measured, a thin gap showing teeth reads open, a narrow gap's
-// edges are not read into the lips.
+// edges are not read into the lips, the corner line splits the lips where they meet.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -160,6 +161,69 @@ TEST(RenderedMouth, NarrowGapIsMeasuredAcrossTheWholeGap) {
     EXPECT_LT(std::abs(signed_sum / count), 0.5) << "MW0 " << c.mw0 << ", opening " << c.opening_mw << " MW0";
     EXPECT_LT(absolute_sum / count, 0.6) << "MW0 " << c.mw0 << ", opening " << c.opening_mw << " MW0";
   }
+}
+
+// The corner line splits the outer height into upper and lower. On the photo face at 60 px
+// (the sample corpus' framing) the shaded upper lip scores less lip-like than the lower one,
+// and the tips' v, then taken from each column's cover-weighted centroid, put the line 0.1–1.25
+// px low on open vowels (0.53 on average over these five): the upper read that much too
+// large (the learned "u" upper was 0.036 MW0 off). Halfway between the ½-cover crossings, it
+// is within 0.21 px on each. (The lower edge of "o" itself reads 0.5 px out either way.)
+TEST(RenderedMouth, CornerLineSplitsTheLipsOnThePhotoFace) {
+  constexpr const char* kFacePhoto = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
+  if (!std::filesystem::exists(kFacePhoto)) GTEST_SKIP() << "no face photo " << kFacePhoto << " (package facedetect)";
+  constexpr double kMw0 = 60.0;
+  struct Vowel {
+    const char* name;
+    render::MouthParametersMw shape;
+  };
+  // The sample reference model's targets for a, o, u, e and i.
+  const Vowel vowels[] = {{"a", {0.95, 0.5, 0.18, 0.42}}, {"o", {0.7, 0.33, 0.17, 0.32}},
+                          {"u", {0.6, 0.08, 0.16, 0.2}},  {"e", {0.98, 0.25, 0.15, 0.28}},
+                          {"i", {1.1, 0.08, 0.12, 0.18}}};
+  double line_sum = 0.0, upper_sum = 0.0;
+  int count = 0;
+  for (const Vowel& vowel : vowels) {
+    render::SceneOptions scene;
+    scene.face_path = kFacePhoto;
+    scene.mouth_width_px = kMw0;
+    scene.width_px = 324;
+    scene.height_px = 242;
+    scene.blur_sigma_px = 0.6;
+    scene.noise_sigma = 2.0;
+    render::FaceScene face(scene);
+    media::VideoFrame frame;
+    std::optional<LipTracker> tracker;
+    double line = 0.0, upper = 0.0;
+    int held = 0;
+    for (int k = 0; k < 12; ++k) {
+      const double f = std::clamp((k - 2) / 6.0, 0.0, 1.0);
+      const render::MouthParametersMw& v = vowel.shape;
+      const render::FrameTruth truth = face.Render(
+          40.0 * k,
+          {1.0 + f * (v.width - 1.0), f * v.opening, 0.13 + f * (v.upper - 0.13), 0.15 + f * (v.lower - 0.15)},
+          &frame);
+      if (!tracker) tracker.emplace(AroundTheMouth(truth, kMw0));
+      const MouthObservation seen = tracker->Track(Image(frame));
+      ASSERT_TRUE(seen.ok) << vowel.name << " frame " << k;
+      if (f < 1.0) continue;
+      // How far below the truth's corner line the tracked one passes through its centre.
+      const double nx = -std::sin(truth.pose.angle_rad), ny = std::cos(truth.pose.angle_rad);
+      line += (seen.lips.centre_x_px - truth.pose.centre_x_px) * nx +
+              (seen.lips.centre_y_px - truth.pose.centre_y_px) * ny;
+      upper += seen.measures.upper_px - truth.shape_px.upper_px;
+      ++held;
+    }
+    line /= held;
+    upper /= held;
+    EXPECT_LT(std::abs(line), 0.4) << vowel.name;
+    EXPECT_LT(std::abs(upper), 0.5) << vowel.name;
+    line_sum += line;
+    upper_sum += upper;
+    ++count;
+  }
+  EXPECT_LT(std::abs(line_sum / count), 0.2);
+  EXPECT_LT(std::abs(upper_sum / count), 0.2);
 }
 
 }  // namespace
