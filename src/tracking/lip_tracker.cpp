@@ -1,5 +1,6 @@
 #include "tracking/lip_tracker.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -91,6 +92,7 @@ bool LipTracker::Start(const cv::Mat& bgr) {
   colours_ = best_colours;
   last_ = best.next;
   reference_half_width_px_ = best.lips.half_width_px;
+  widest_half_width_px_ = best.next.half_width_px;
   last_observation_ = {true, best.lips, best.measures, best.confidence};
   return true;
 }
@@ -115,7 +117,7 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
     }
     return last_observation_;
   }
-  const FitResult fit = fitter_.Fit(bgr, colours_, last_, &last_);
+  const FitResult fit = fitter_.Fit(bgr, colours_, last_, &last_, widest_half_width_px_);
   const double scale = fit.lips.half_width_px / reference_half_width_px_;
   const bool plausible = scale > 0.5 && scale < 2.0 && std::isfinite(fit.lips.centre_x_px);
   if (!plausible || fit.confidence < options_.lost_confidence) {
@@ -133,6 +135,7 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
   }
   last_ = fit.next;
   if (fit.confidence >= options_.adapt_confidence) {
+    widest_half_width_px_ = std::max(widest_half_width_px_, fit.next.half_width_px);
     colours_.Learn(TemplateFitter::SampleColours(bgr, fit.next), options_.colour_adaptation);
   }
   last_observation_ = seen;

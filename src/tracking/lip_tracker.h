@@ -60,6 +60,8 @@ class LipTracker {
   bool tracking_ = false;
   LipTemplate last_;
   double reference_half_width_px_ = 0.0;
+  // The widest confident template's half-width since the start: the mouth unrounded.
+  double widest_half_width_px_ = 0.0;
   int poor_fits_ = 0;
   int frames_since_search_ = 0;
   bool searched_ = false;

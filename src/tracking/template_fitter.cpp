@@ -23,7 +23,8 @@ constexpr double kMaxLowerShare = 1.6;
 
 // A gap at least this tall has edges whose colour can be read on both sides of each...
 constexpr double kClearGapPx = 5.0;
-// ...but below this share of the width its edges come from a model of the whole gap.
+// ...but below this share of the width (the unrounded mouth's: see Fit) its edges come
+// from a model of the whole gap.
 constexpr double kNarrowGapShare = 0.12;
 // Below kSmallOpeningPx, lips are open only where the gap's middle is at least this far
 // from lip to interior (kKeptHuePeak where it has kept the lips' redness within
@@ -227,7 +228,8 @@ TemplateFitter::TemplateFitter(FitOptions options) : options_(options) {
 }
 
 FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
-                              const LipTemplate& start, const LipTemplate* previous) const {
+                              const LipTemplate& start, const LipTemplate* previous,
+                              double rest_half_width_px) const {
   FitResult result;
   LipTemplate current = start;
   Patch patch;
@@ -330,7 +332,8 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     // A narrow gap's edges from a model of its colours (see FitNarrowGap); a clear gap's
     // from the colour edges (see RefineGapEdge); else from the scores.
     double inner_upper, inner_lower, upper_px = 0.0, lower_px = 0.0;
-    if (opening < kNarrowGapShare * 2.0 * g.half && FitNarrowGap(patch, g, &upper_px, &lower_px)) {
+    const double narrow = kNarrowGapShare * 2.0 * std::max(g.half, rest_half_width_px);
+    if (opening < narrow && FitNarrowGap(patch, g, &upper_px, &lower_px)) {
       inner_upper = g.inner_upper - upper_px * g.cos_a;
       inner_lower = g.inner_lower + lower_px * g.cos_a;
       // Fitted thinner than kSmallOpeningPx, it takes the closed-lips test below: a closed

@@ -63,8 +63,11 @@ class TemplateFitter {
   explicit TemplateFitter(FitOptions options = {});
 
   // Fits from `start`; `previous` (may be null) anchors the temporal prior.
+  // `rest_half_width_px`: the mouth's half-width unrounded, as far as the caller knows (0:
+  // the template's own). What blur and the teeth do to a gap scales with the face, not with
+  // a rounded mouth's width, so a narrow gap is narrow against the larger of the two.
   FitResult Fit(const cv::Mat& bgr, const LipColourModel& colours, const LipTemplate& start,
-                const LipTemplate* previous) const;
+                const LipTemplate* previous, double rest_half_width_px = 0.0) const;
 
   // Lip, skin and interior pixels of `bgr` as the template divides them (boundaries
   // eroded), for LipColourModel::Learn.

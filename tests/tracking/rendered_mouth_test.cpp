@@ -1,6 +1,7 @@
 // The tracker on `dvm render`'s own faces: the start finds both lips, a wide-open mouth's
 // stretched lower lip is measured, a thin gap showing teeth reads open, a narrow gap's
-// edges are not read into the lips, the corner line splits the lips where they meet.
+// edges are not read into the lips (nor a rounded mouth's), the corner line splits the
+// lips where they meet.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -224,6 +225,50 @@ TEST(RenderedMouth, CornerLineSplitsTheLipsOnThePhotoFace) {
   }
   EXPECT_LT(std::abs(line_sum / count), 0.2);
   EXPECT_LT(std::abs(upper_sum / count), 0.2);
+}
+
+// A rounded mouth's gap: "u" and "ü" narrow the mouth to 0.6 of its width, but leave the
+// teeth and the blur as they were, so a gap of 3.5–8 px is as narrow as on the unrounded
+// mouth. Judged against the rounded width (0.12 of it: 4.3 px at 60 px), it took the
+// colour-edge read, which put the lower edge into the lower lip: the sample corpus' "ü"
+// read 5.2 px for 3.5, and its "l" opening was learned 0.033 MW0 large. Judged against
+// the widest width seen since the start, the whole-gap model measures it (within 0.3 px
+// on average here).
+TEST(RenderedMouth, RoundedMouthsNarrowGapIsMeasuredAcrossTheWholeGap) {
+  struct Case {
+    double mw0;
+    render::MouthParametersMw shape;
+  };
+  // The sample reference model's "u" and "ü", and a "u" opened a little further.
+  const Case cases[] = {{60, {0.6, 0.08, 0.16, 0.2}},   {60, {0.64, 0.06, 0.15, 0.18}},
+                        {100, {0.6, 0.08, 0.16, 0.2}},  {100, {0.64, 0.06, 0.15, 0.18}},
+                        {100, {0.6, 0.1, 0.16, 0.2}}};
+  for (const Case& c : cases) {
+    double signed_sum = 0.0;
+    int count = 0;
+    for (std::uint64_t speaker = 120; speaker < 124; ++speaker) {
+      render::FaceScene face(SpeakerScene(c.mw0, 0.6, speaker));
+      media::VideoFrame frame;
+      std::optional<LipTracker> tracker;
+      for (int k = 0; k < 12; ++k) {
+        const double f = std::clamp((k - 2) / 6.0, 0.0, 1.0);
+        const render::MouthParametersMw& v = c.shape;
+        const render::FrameTruth truth = face.Render(
+            40.0 * k,
+            {1.0 + f * (v.width - 1.0), f * v.opening, 0.13 + f * (v.upper - 0.13), 0.15 + f * (v.lower - 0.15)},
+            &frame);
+        if (!tracker) tracker.emplace(AroundTheMouth(truth, c.mw0));
+        const MouthObservation seen = tracker->Track(Image(frame));
+        ASSERT_TRUE(seen.ok) << "MW0 " << c.mw0 << " speaker " << speaker << " frame " << k;
+        if (f < 1.0) continue;
+        signed_sum += seen.measures.opening_px - truth.shape_px.opening_px;
+        ++count;
+      }
+    }
+    // 0.45–0.88 px large on the first three, judged against the rounded width.
+    EXPECT_LT(std::abs(signed_sum / count), 0.4) << "MW0 " << c.mw0 << " width " << c.shape.width << " opening "
+                                                 << c.shape.opening;
+  }
 }
 
 }  // namespace
