@@ -29,6 +29,9 @@ bool TrackerOptions::IsValid(std::string* why) const {
   if (!(colour_adaptation >= 0.0 && colour_adaptation <= 1.0)) {
     return fail("colour_adaptation must be in [0, 1]");
   }
+  if (!(tip_reach_adaptation >= 0.0 && tip_reach_adaptation <= 1.0)) {
+    return fail("tip_reach_adaptation must be in [0, 1]");
+  }
   if (!(lost_confidence >= 0.0 && lost_confidence < 1.0)) return fail("lost_confidence must be in [0, 1)");
   if (!(start_confidence >= 0.0 && start_confidence < 1.0)) return fail("start_confidence must be in [0, 1)");
   if (lost_after_frames < 1) return fail("lost_after_frames must be >= 1");
@@ -92,7 +95,10 @@ bool LipTracker::Start(const cv::Mat& bgr) {
   colours_ = best_colours;
   last_ = best.next;
   reference_half_width_px_ = best.lips.half_width_px;
-  widest_half_width_px_ = best.next.half_width_px;
+  hints_ = {};
+  hints_.rest_half_width_px = best.next.half_width_px;
+  hints_.tip_reach_px = best.tip_reach_px;
+  reach_frames_ = best.tip_reach_px ? 1 : 0;
   last_observation_ = {true, best.lips, best.measures, best.confidence};
   return true;
 }
@@ -117,7 +123,9 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
     }
     return last_observation_;
   }
-  const FitResult fit = fitter_.Fit(bgr, colours_, last_, &last_, widest_half_width_px_);
+  FitHints hints = hints_;
+  if (options_.tip_reach_adaptation >= 1.0) hints.tip_reach_px.reset();
+  const FitResult fit = fitter_.Fit(bgr, colours_, last_, &last_, hints);
   const double scale = fit.lips.half_width_px / reference_half_width_px_;
   const bool plausible = scale > 0.5 && scale < 2.0 && std::isfinite(fit.lips.centre_x_px);
   if (!plausible || fit.confidence < options_.lost_confidence) {
@@ -135,7 +143,16 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
   }
   last_ = fit.next;
   if (fit.confidence >= options_.adapt_confidence) {
-    widest_half_width_px_ = std::max(widest_half_width_px_, fit.next.half_width_px);
+    hints_.rest_half_width_px = std::max(hints_.rest_half_width_px, fit.next.half_width_px);
+    if (fit.tip_reach_px) {
+      // A running mean over the first frames, then an exponential one.
+      const double rate = std::max(options_.tip_reach_adaptation, 1.0 / (reach_frames_ + 1));
+      if (!hints_.tip_reach_px) hints_.tip_reach_px = fit.tip_reach_px;
+      for (int side = 0; side < 2; ++side) {
+        (*hints_.tip_reach_px)[side] += rate * ((*fit.tip_reach_px)[side] - (*hints_.tip_reach_px)[side]);
+      }
+      ++reach_frames_;
+    }
     colours_.Learn(TemplateFitter::SampleColours(bgr, fit.next), options_.colour_adaptation);
   }
   last_observation_ = seen;

@@ -25,6 +25,14 @@ struct TrackerOptions {
   std::string cascade_path = DefaultFaceCascadePath();
   FitOptions fit;
   double colour_adaptation = 0.03;  // share of a frame's colours blended into the model
+  // Share of a confident frame's measured tip reach (FitHints::tip_reach_px) blended into
+  // the reach the tips are put at, after a running mean over as many frames as that share
+  // allows (0: a running mean over the whole track; 1: each frame's own). What blur and a
+  // lip corner's shape hide beyond the lip colour belongs to the camera and the face;
+  // measured frame by frame it follows the template's own state (on the photo corpus a
+  // resting mouth read up to 1.9 px wider after an "a" than before it, 1.5 px narrower
+  // after a "u").
+  double tip_reach_adaptation = 0.05;
   double adapt_confidence = 0.6;    // only frames at least this confident teach colours
   double start_confidence = 0.2;    // a first fit needs this to start tracking
   double lost_confidence = 0.12;    // fits below this count towards losing the mouth
@@ -60,8 +68,10 @@ class LipTracker {
   bool tracking_ = false;
   LipTemplate last_;
   double reference_half_width_px_ = 0.0;
-  // The widest confident template's half-width since the start: the mouth unrounded.
-  double widest_half_width_px_ = 0.0;
+  // What the frames since the start say of the mouth: the widest confident template's
+  // half-width (the mouth unrounded) and the tips' reach, adapted (tip_reach_adaptation).
+  FitHints hints_;
+  int reach_frames_ = 0;  // confident frames whose reach has been blended in
   int poor_fits_ = 0;
   int frames_since_search_ = 0;
   bool searched_ = false;

@@ -229,7 +229,7 @@ TemplateFitter::TemplateFitter(FitOptions options) : options_(options) {
 
 FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
                               const LipTemplate& start, const LipTemplate* previous,
-                              double rest_half_width_px) const {
+                              const FitHints& hints) const {
   FitResult result;
   LipTemplate current = start;
   Patch patch;
@@ -304,8 +304,15 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
   const LipTemplate untipped = current;
   if (options_.corner_tips) {
     const Geometry before = FromParams(x);
-    const cv::Point2d left = RefineCorner(patch, before, -1.0);
-    const cv::Point2d right = RefineCorner(patch, before, 1.0);
+    cv::Point2d left = RefineCorner(patch, before, -1.0);
+    cv::Point2d right = RefineCorner(patch, before, 1.0);
+    const double left_corner = before.du - before.half * before.cos_a;
+    const double right_corner = before.du + before.half * before.cos_a;
+    result.tip_reach_px = std::array<double, 2>{left_corner - left.x, right.x - right_corner};
+    if (hints.tip_reach_px) {
+      left.x = left_corner - (*hints.tip_reach_px)[0];
+      right.x = right_corner + (*hints.tip_reach_px)[1];
+    }
     if (right.x - left.x > 4.0) {
       x[kLeftU] = left.x;
       x[kLeftV] = left.y;
@@ -332,7 +339,7 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     // A narrow gap's edges from a model of its colours (see FitNarrowGap); a clear gap's
     // from the colour edges (see RefineGapEdge); else from the scores.
     double inner_upper, inner_lower, upper_px = 0.0, lower_px = 0.0;
-    const double narrow = kNarrowGapShare * 2.0 * std::max(g.half, rest_half_width_px);
+    const double narrow = kNarrowGapShare * 2.0 * std::max(g.half, hints.rest_half_width_px);
     if (opening < narrow && FitNarrowGap(patch, g, &upper_px, &lower_px)) {
       inner_upper = g.inner_upper - upper_px * g.cos_a;
       inner_lower = g.inner_lower + lower_px * g.cos_a;

@@ -23,6 +23,8 @@
 // counts as open only where its middle is far darker or brighter than lip, or has lost the
 // lips' hue (a closed seam's shadow keeps it).
 
+#include <array>
+#include <optional>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -46,6 +48,17 @@ struct FitOptions {
   bool IsValid(std::string* why) const;
 };
 
+// What the caller knows of the mouth from the frames before.
+struct FitHints {
+  // The mouth's half-width unrounded (0: the template's own). What blur and the teeth do
+  // to a gap scales with the face, not with a rounded mouth's width, so a narrow gap is
+  // narrow against the larger of the two.
+  double rest_half_width_px = 0.0;
+  // How far to put each tip (left, right) beyond the template's own corner, instead of
+  // this frame's measure of it (FitResult::tip_reach_px).
+  std::optional<std::array<double, 2>> tip_reach_px;
+};
+
 struct FitResult {
   LipTemplate lips;
   // Where the next frame's fit starts, what its temporal prior holds and where the colour
@@ -54,6 +67,9 @@ struct FitResult {
   // re-expressed about that corner line so every contour stays where it was measured.
   LipTemplate next;
   MouthMeasures measures;
+  // This frame's measure of how far each tip (left, right) lies beyond the template's own
+  // corner, along the corner line; empty when the tips were not measured.
+  std::optional<std::array<double, 2>> tip_reach_px;
   double confidence = 0.0;  // 0..1: how clearly lips sit inside and skin outside the contours
   int energy_evaluations = 0;
 };
@@ -63,11 +79,8 @@ class TemplateFitter {
   explicit TemplateFitter(FitOptions options = {});
 
   // Fits from `start`; `previous` (may be null) anchors the temporal prior.
-  // `rest_half_width_px`: the mouth's half-width unrounded, as far as the caller knows (0:
-  // the template's own). What blur and the teeth do to a gap scales with the face, not with
-  // a rounded mouth's width, so a narrow gap is narrow against the larger of the two.
   FitResult Fit(const cv::Mat& bgr, const LipColourModel& colours, const LipTemplate& start,
-                const LipTemplate* previous, double rest_half_width_px = 0.0) const;
+                const LipTemplate* previous, const FitHints& hints = {}) const;
 
   // Lip, skin and interior pixels of `bgr` as the template divides them (boundaries
   // eroded), for LipColourModel::Learn.

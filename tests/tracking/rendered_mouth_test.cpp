@@ -1,19 +1,25 @@
 // The tracker on `dvm render`'s own faces: the start finds both lips, a wide-open mouth's
 // stretched lower lip is measured, a thin gap showing teeth reads open, a narrow gap's
 // edges are not read into the lips (nor a rounded mouth's), the corner line splits the
-// lips where they meet.
+// lips where they meet, and a resting mouth reads the same width either side of a
+// syllable.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "media/video_reader.h"
 #include "render/face_scene.h"
 #include "tracking/drawn_mouth.h"
 #include "tracking/lip_tracker.h"
+#include "tracking/video_fixtures.h"
 
 namespace dvm::tracking {
 namespace {
@@ -269,6 +275,73 @@ TEST(RenderedMouth, RoundedMouthsNarrowGapIsMeasuredAcrossTheWholeGap) {
     EXPECT_LT(std::abs(signed_sum / count), 0.4) << "MW0 " << c.mw0 << " width " << c.shape.width << " opening "
                                                  << c.shape.opening;
   }
+}
+
+// A resting mouth reads the same width before a syllable as after it. Each frame's own
+// measure of how far the tips reach beyond the lip colour follows the template's state:
+// on the photo face at 60 px through H.264 (the sample corpus' framing) the rests after
+// these six vowels read 0.2–1.4 px off the rest before them (0.79 on average), and over
+// the corpus such differences taught the fitter a "d" 0.045 MW0 narrow. The reach kept as
+// a property of camera and face, adapted over the track, leaves 0.07–0.88 (0.57): what
+// remains is the template's own, which comes back from a rounded vowel narrow.
+TEST(RenderedMouth, RestingWidthIsTheSameBeforeAndAfterASyllable) {
+  constexpr const char* kFacePhoto = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
+  if (!std::filesystem::exists(kFacePhoto)) GTEST_SKIP() << "no face photo " << kFacePhoto << " (package facedetect)";
+  constexpr double kMw0 = 60.0;
+  const render::MouthParametersMw rest{1.0, 0.0, 0.13, 0.15};
+  // The sample reference model's a, o, u, e, i and ü.
+  const render::MouthParametersMw vowels[] = {{0.95, 0.5, 0.18, 0.42}, {0.7, 0.33, 0.17, 0.32},
+                                              {0.6, 0.08, 0.16, 0.2},  {0.98, 0.25, 0.15, 0.28},
+                                              {1.1, 0.08, 0.12, 0.18}, {0.64, 0.06, 0.15, 0.18}};
+  testing::ScratchDir dir;
+  double change_sum = 0.0;
+  for (const render::MouthParametersMw& vowel : vowels) {
+    render::SceneOptions scene;
+    scene.face_path = kFacePhoto;
+    scene.mouth_width_px = kMw0;
+    scene.width_px = 320;
+    scene.height_px = 240;
+    scene.noise_sigma = 2.0;
+    render::FaceScene face(scene);
+    media::VideoFrame frame;
+    std::vector<cv::Mat> frames;
+    std::vector<render::FrameTruth> truths;
+    for (int k = 0; k < 26; ++k) {
+      // Rest, 5 frames to the vowel, held 3, 5 back, rest.
+      const double f = k < 5 ? 0.0 : k < 10 ? (k - 4) / 5.0 : k < 13 ? 1.0 : k < 18 ? (18 - k) / 5.0 : 0.0;
+      truths.push_back(face.Render(
+          40.0 * k,
+          {rest.width + f * (vowel.width - rest.width), f * vowel.opening, rest.upper + f * (vowel.upper - rest.upper),
+           rest.lower + f * (vowel.lower - rest.lower)},
+          &frame));
+      frames.push_back(Image(frame).clone());
+    }
+    const std::string video = (dir.path() / "syllable.mp4").string();
+    testing::WriteVideo(video, frames, 23);
+    LipTracker tracker(AroundTheMouth(truths[0], kMw0));
+    auto source = media::OpenFrameSource(video, {});
+    double before = 0.0, after = 0.0;
+    int before_n = 0, after_n = 0;
+    for (size_t k = 0; source->Next(&frame); ++k) {
+      ASSERT_LT(k, truths.size());
+      const MouthObservation seen = tracker.Track(Image(frame));
+      ASSERT_TRUE(seen.ok) << "frame " << k;
+      const double error = seen.measures.width_px - truths[k].shape_px.width_px;
+      if (k < 5) {
+        before += error;
+        ++before_n;
+      } else if (k >= 19) {
+        after += error;
+        ++after_n;
+      }
+    }
+    ASSERT_GT(before_n, 0);
+    ASSERT_GT(after_n, 0);
+    const double change = std::abs(after / after_n - before / before_n);
+    EXPECT_LT(change, 1.0) << "vowel width " << vowel.width << " opening " << vowel.opening;
+    change_sum += change;
+  }
+  EXPECT_LT(change_sum / std::size(vowels), 0.65);
 }
 
 }  // namespace

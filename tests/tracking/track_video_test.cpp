@@ -147,9 +147,9 @@ TEST(TrackVideo, WritesTheTrackCsvAndAnOverlayVideo) {
 }
 
 // Known failure, kept as issue 5's open item: closed 60 px spline-drawn lips through H.264 read
-// 1.6–2.2 px narrow (the thin blurred corner tip falls under the lip score's cut-off), so
-// the clip's width error is 1.06 px against the 1 px target. Run it with
-// --gtest_also_run_disabled_tests.
+// 1.5–1.9 px narrow on some frames (the thin blurred corner tip falls under the lip score's
+// cut-off). The clip's mean width error is now 0.93 px against the 1 px target, but over
+// seeds 1–8 it is 0.43–1.05. Run it with --gtest_also_run_disabled_tests.
 TEST(TrackVideo, DISABLED_SixtyPixelSplineMouthsMeetTheWidthTarget) {
   ScratchDir dir;
   const Rendered r = Render(60, DrawStyle::kSplines, 2.0, 0.6, 20, 4);
@@ -236,7 +236,7 @@ TEST(TrackVideo, NeverLosesTheMouthOnGrid) {
 // template's own corners: fed back, and unbounded on the skin's fold beyond a real mouth's
 // corner, they drifted out frame after frame (lbbc2a 10.4 px wider on average, 19.5 at
 // most; 68-point landmarks put GRID corners near the lip colour's end). The widest frames
-// are lbbc2a's closed rest, whose dark seam runs on past the lips' corners: 2.8–4.2 px.
+// are lbbc2a's closed rest, whose dark seam runs on past the lips' corners: up to 3.8 px.
 TEST(TrackVideo, CornerTipsStayNearTheLipColoursEndOnGrid) {
   const fs::path grid = fs::path(DVM_SHARED_MEDIA) / "grid";
   if (!fs::exists(grid)) GTEST_SKIP() << "no shared media at " << grid;
@@ -255,7 +255,7 @@ TEST(TrackVideo, CornerTipsStayNearTheLipColoursEndOnGrid) {
       widest = std::max(widest, wider);
     }
     EXPECT_LT(sum / static_cast<double>(tips.track.frames.size()), 2.5);
-    EXPECT_LT(widest, 4.5);
+    EXPECT_LT(widest, 4.0);
   }
 }
 
