@@ -51,6 +51,28 @@ TrackerOptions AroundTheMouth(const render::FrameTruth& truth, double mw0) {
 
 cv::Mat Image(media::VideoFrame& frame) { return cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()); }
 
+constexpr const char* kFacePhoto = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
+
+// The photo face at 320×240 around a 60 px mouth, noise of 2 grey levels: the sample
+// corpus' framing (dvm render-corpus --face … --mouth-width-px 60 --noise 2).
+render::SceneOptions PhotoScene(double blur_sigma_px) {
+  render::SceneOptions scene;
+  scene.face_path = kFacePhoto;
+  scene.mouth_width_px = 60.0;
+  scene.width_px = 320;
+  scene.height_px = 240;
+  scene.blur_sigma_px = blur_sigma_px;
+  scene.noise_sigma = 2.0;
+  return scene;
+}
+
+// The share f of the way from the resting mouth to `shape`.
+render::MouthParametersMw FromRest(const render::MouthParametersMw& shape, double f) {
+  const render::MouthParametersMw rest{1.0, 0.0, 0.13, 0.15};
+  return {rest.width + f * (shape.width - rest.width), rest.opening + f * (shape.opening - rest.opening),
+          rest.upper + f * (shape.upper - rest.upper), rest.lower + f * (shape.lower - rest.lower)};
+}
+
 // On a 160 px mouth the reddest few per cent of the region are the lower lip's: a lip
 // blob of those alone (speaker 122's upper lip, in shadow, fell out of it) started a fit
 // that converged to a mouth without its upper lip, at 0.3 confidence, and stayed there.
@@ -172,12 +194,12 @@ TEST(RenderedMouth, NarrowGapIsMeasuredAcrossTheWholeGap) {
 
 // The corner line splits the outer height into upper and lower. On the photo face at 60 px
 // (the sample corpus' framing) the shaded upper lip scores less lip-like than the lower one,
-// and the tips' v, then taken from each column's cover-weighted centroid, put the line 0.1–1.25
-// px low on open vowels (0.53 on average over these five): the upper read that much too
-// large (the learned "u" upper was 0.036 MW0 off). Halfway between the ½-cover crossings, it
-// is within 0.21 px on each. (The lower edge of "o" itself reads 0.5 px out either way.)
+// and the tips' v, then taken from each column's cover-weighted centroid, put the line
+// 0.1–1.1 px low on open vowels (0.49 on average over these five): the upper read that much
+// too large (the learned "u" upper was 0.036 MW0 off). Halfway between the ½-cover
+// crossings, it is within 0.27 px on each. (The lower edge of "o" itself reads 0.5 px out
+// either way.)
 TEST(RenderedMouth, CornerLineSplitsTheLipsOnThePhotoFace) {
-  constexpr const char* kFacePhoto = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
   if (!std::filesystem::exists(kFacePhoto)) GTEST_SKIP() << "no face photo " << kFacePhoto << " (package facedetect)";
   constexpr double kMw0 = 60.0;
   struct Vowel {
@@ -191,25 +213,14 @@ TEST(RenderedMouth, CornerLineSplitsTheLipsOnThePhotoFace) {
   double line_sum = 0.0, upper_sum = 0.0;
   int count = 0;
   for (const Vowel& vowel : vowels) {
-    render::SceneOptions scene;
-    scene.face_path = kFacePhoto;
-    scene.mouth_width_px = kMw0;
-    scene.width_px = 324;
-    scene.height_px = 242;
-    scene.blur_sigma_px = 0.6;
-    scene.noise_sigma = 2.0;
-    render::FaceScene face(scene);
+    render::FaceScene face(PhotoScene(0.6));
     media::VideoFrame frame;
     std::optional<LipTracker> tracker;
     double line = 0.0, upper = 0.0;
     int held = 0;
     for (int k = 0; k < 12; ++k) {
       const double f = std::clamp((k - 2) / 6.0, 0.0, 1.0);
-      const render::MouthParametersMw& v = vowel.shape;
-      const render::FrameTruth truth = face.Render(
-          40.0 * k,
-          {1.0 + f * (v.width - 1.0), f * v.opening, 0.13 + f * (v.upper - 0.13), 0.15 + f * (v.lower - 0.15)},
-          &frame);
+      const render::FrameTruth truth = face.Render(40.0 * k, FromRest(vowel.shape, f), &frame);
       if (!tracker) tracker.emplace(AroundTheMouth(truth, kMw0));
       const MouthObservation seen = tracker->Track(Image(frame));
       ASSERT_TRUE(seen.ok) << vowel.name << " frame " << k;
@@ -258,11 +269,7 @@ TEST(RenderedMouth, RoundedMouthsNarrowGapIsMeasuredAcrossTheWholeGap) {
       std::optional<LipTracker> tracker;
       for (int k = 0; k < 12; ++k) {
         const double f = std::clamp((k - 2) / 6.0, 0.0, 1.0);
-        const render::MouthParametersMw& v = c.shape;
-        const render::FrameTruth truth = face.Render(
-            40.0 * k,
-            {1.0 + f * (v.width - 1.0), f * v.opening, 0.13 + f * (v.upper - 0.13), 0.15 + f * (v.lower - 0.15)},
-            &frame);
+        const render::FrameTruth truth = face.Render(40.0 * k, FromRest(c.shape, f), &frame);
         if (!tracker) tracker.emplace(AroundTheMouth(truth, c.mw0));
         const MouthObservation seen = tracker->Track(Image(frame));
         ASSERT_TRUE(seen.ok) << "MW0 " << c.mw0 << " speaker " << speaker << " frame " << k;
@@ -285,10 +292,8 @@ TEST(RenderedMouth, RoundedMouthsNarrowGapIsMeasuredAcrossTheWholeGap) {
 // a property of camera and face, adapted over the track, leaves 0.07–0.88 (0.57): what
 // remains is the template's own, which comes back from a rounded vowel narrow.
 TEST(RenderedMouth, RestingWidthIsTheSameBeforeAndAfterASyllable) {
-  constexpr const char* kFacePhoto = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
   if (!std::filesystem::exists(kFacePhoto)) GTEST_SKIP() << "no face photo " << kFacePhoto << " (package facedetect)";
   constexpr double kMw0 = 60.0;
-  const render::MouthParametersMw rest{1.0, 0.0, 0.13, 0.15};
   // The sample reference model's a, o, u, e, i and ü.
   const render::MouthParametersMw vowels[] = {{0.95, 0.5, 0.18, 0.42}, {0.7, 0.33, 0.17, 0.32},
                                               {0.6, 0.08, 0.16, 0.2},  {0.98, 0.25, 0.15, 0.28},
@@ -296,24 +301,14 @@ TEST(RenderedMouth, RestingWidthIsTheSameBeforeAndAfterASyllable) {
   testing::ScratchDir dir;
   double change_sum = 0.0;
   for (const render::MouthParametersMw& vowel : vowels) {
-    render::SceneOptions scene;
-    scene.face_path = kFacePhoto;
-    scene.mouth_width_px = kMw0;
-    scene.width_px = 320;
-    scene.height_px = 240;
-    scene.noise_sigma = 2.0;
-    render::FaceScene face(scene);
+    render::FaceScene face(PhotoScene(0.0));
     media::VideoFrame frame;
     std::vector<cv::Mat> frames;
     std::vector<render::FrameTruth> truths;
     for (int k = 0; k < 26; ++k) {
       // Rest, 5 frames to the vowel, held 3, 5 back, rest.
       const double f = k < 5 ? 0.0 : k < 10 ? (k - 4) / 5.0 : k < 13 ? 1.0 : k < 18 ? (18 - k) / 5.0 : 0.0;
-      truths.push_back(face.Render(
-          40.0 * k,
-          {rest.width + f * (vowel.width - rest.width), f * vowel.opening, rest.upper + f * (vowel.upper - rest.upper),
-           rest.lower + f * (vowel.lower - rest.lower)},
-          &frame));
+      truths.push_back(face.Render(40.0 * k, FromRest(vowel, f), &frame));
       frames.push_back(Image(frame).clone());
     }
     const std::string video = (dir.path() / "syllable.mp4").string();
