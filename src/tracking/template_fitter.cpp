@@ -318,14 +318,12 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
       x[kLeftV] = left.y;
       x[kRightU] = right.x;
       x[kRightV] = right.y;
-      Geometry after = FromParams(x);
+      const Geometry after = FromParams(x);
       // The inner contours stay where the search put them in the image (the outer ones do
       // by construction: kTopV and kBottomV are not relative to the corner line).
       const double seam = before.dv + x[kInnerMid] * before.cos_a;
       x[kInnerMid] = (seam - after.dv) / after.cos_a;
-      after = FromParams(x);
-      const double keep = after.half;
-      x[kInnerHalf] = std::min(x[kInnerHalf], keep);
+      x[kInnerHalf] = std::min(x[kInnerHalf], after.half);
       current = ToTemplate(x, patch);
     }
   }
