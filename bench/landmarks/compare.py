@@ -24,9 +24,10 @@ The tracker is $DVM_TRACK, else /tmp/dvm-track-snapshot, else build/release/bin/
 (or build/bin/dvm-track) of this checkout. The landmark net runs ~2.5 frames/s on the tfjs
 WASM backend on one core (`landmarks.js --backend cpu` gives the same numbers at ~0.1 frames/s).
 
-Columns: w_/o_ = width/opening; _dvm/_lm = mean over frames both ok; sd = std of the landmark
-series (how much there is to correlate: GRID widths barely move, so w_r is small even when
-both are good); r, mad (mean |dvm - lm|), bias (mean dvm - lm); lag = frame shift that raises
+Columns: w_/o_/u_/l_ = width/opening/upper/lower; _dvm/_lm = mean over frames both ok;
+sd = std of the landmark series (how much there is to correlate: GRID widths barely move,
+so w_r is small even when both are good); r, mad (mean |dvm - lm|), bias (mean dvm - lm);
+upper and lower get r and bias only; lag = frame shift that raises
 the opening r by > 0.01 (0 = both number frames alike). Reading them: the landmark net is not
 truth either; it reads about 2-4 px of opening on closed GRID lips and can put the upper lip
 on a moustache. Judge a disagreement by eye with draw.py.
@@ -126,7 +127,7 @@ def stats(track, lm):
     res = {"frames_dvm": len(track), "frames_lm": len(lm), "both": len(both),
            "lost_dvm": sum(1 for f in frames if not track.get(f)),
            "lost_lm": sum(1 for f in frames if not lm.get(f))}
-    for p in ("width", "opening"):
+    for p in PARAMS:
         a = [track[f][p] for f in both]
         b = [lm[f][p] for f in both]
         d = [x - y for x, y in zip(a, b)]
@@ -136,7 +137,7 @@ def stats(track, lm):
         res[p + "_bias"] = sum(d) / n
         res[p + "_dvm"] = sum(a) / n
         res[p + "_lm"] = sum(b) / n
-    for p in ("width", "opening"):
+    for p in PARAMS:
         b = [lm[f][p] for f in both]
         n = max(1, len(b))
         mb = sum(b) / n
@@ -158,10 +159,15 @@ def stats(track, lm):
     return res
 
 
+# SPEC §1's four: upper and lower are the outer midpoints' distances above and below the
+# corner line, as landmarks.js measures them from points 51, 57 and the corners 48, 54.
+PARAMS = ("width", "opening", "upper", "lower")
+
 COLS = [("frames", 7, None), ("both", 5, None), ("w_dvm", 6, 1), ("w_lm", 6, 1),
         ("w_sd", 5, 2), ("w_r", 6, 3), ("w_mad", 6, 2), ("w_bias", 7, 2), ("o_dvm", 6, 2),
         ("o_lm", 6, 2), ("o_sd", 5, 2), ("o_r", 6, 3), ("o_mad", 6, 2), ("o_bias", 7, 2),
-        ("lag", 4, None), ("lost_dvm", 8, None), ("lost_lm", 7, None)]
+        ("u_r", 6, 3), ("u_bias", 7, 2), ("l_r", 6, 3), ("l_bias", 7, 2), ("lag", 4, None),
+        ("lost_dvm", 8, None), ("lost_lm", 7, None)]
 
 
 def row_values(s):
@@ -169,7 +175,8 @@ def row_values(s):
             else f"{s['frames_dvm']}/{s['frames_lm']}",
             s["both"], s["width_dvm"], s["width_lm"], s["width_sd"], s["width_r"],
             s["width_mad"], s["width_bias"], s["opening_dvm"], s["opening_lm"], s["opening_sd"],
-            s["opening_r"], s["opening_mad"], s["opening_bias"], s["lag"], s["lost_dvm"],
+            s["opening_r"], s["opening_mad"], s["opening_bias"], s["upper_r"], s["upper_bias"],
+            s["lower_r"], s["lower_bias"], s["lag"], s["lost_dvm"],
             s["lost_lm"]]
 
 
@@ -185,7 +192,8 @@ def fmt_row(name, vals):
 
 def mean_row(items):
     keys = ["width_dvm", "width_lm", "width_sd", "width_r", "width_mad", "width_bias",
-            "opening_dvm", "opening_lm", "opening_sd", "opening_r", "opening_mad", "opening_bias"]
+            "opening_dvm", "opening_lm", "opening_sd", "opening_r", "opening_mad", "opening_bias",
+            "upper_r", "upper_bias", "lower_r", "lower_bias"]
     m = {}
     for k in keys:
         v = [s[k] for s in items if not math.isnan(s[k])]
@@ -249,7 +257,7 @@ def main():
         if (a.fresh or not os.path.isfile(lcsv) or os.path.getmtime(lcsv) < js_mtime
                 or os.path.getmtime(lcsv) < os.path.getmtime(clip)):
             run_landmarks(clip, lcsv)
-        cols = ["width", "opening"]
+        cols = list(PARAMS)
         s = stats(read_csv(tcsv, cols), read_csv(lcsv, cols))
         s["name"] = name
         s["grid"] = clip.endswith(".mpg")
@@ -264,8 +272,8 @@ def main():
     for label, items in groups:
         if items and (len(items) != len(results) or label == "mean all"):
             print(fmt_row(label, row_values(mean_row(items))))
-    print("\nw_/o_ = width/opening; _dvm/_lm = mean over frames both ok; sd = std of the landmark "
-          "series; r = Pearson; mad = mean |diff|; bias = mean diff;\nlag = frame shift with the "
+    print("\nw_/o_/u_/l_ = width/opening/upper/lower; _dvm/_lm = mean over frames both ok; "
+          "sd = std of the landmark series; r = Pearson; mad = mean |diff|; bias = mean diff;\nlag = frame shift with the "
           "best opening r (0 = frames numbered alike); frames = rows (dvm/landmarks if they differ)")
 
     if a.worst > 0:
