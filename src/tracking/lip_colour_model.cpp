@@ -126,10 +126,13 @@ bool LipColourModel::Learn(const ColourSamples& samples, double rate) {
 }
 
 void LipColourModel::Update() {
-  // The discriminant is found on colours with most of their brightness taken out
-  // (c − 0.75·Y(c)·(1,1,1)): lips differ from skin above all in hue, while brightness
-  // also separates a dark mouth or a shadow from skin and would let those pass for lips.
-  // Still a linear map, so the score stays affine in colour.
+  // The discriminant may be found on colours with a share of their brightness taken out
+  // (c − kBrightnessRemoved·Y(c)·(1,1,1)), still a linear map, so the score stays affine in
+  // colour. Lips differ from skin above all in hue, and brightness lets the shadow under a
+  // lower lip pass for lip (on GRID's lbax4n the lower edge reads ~3 px into it). But taking
+  // it out costs more than it gains: over the 11 GRID clips the opening's correlation with
+  // 68-point landmarks fell from 0.850 to 0.839 at 0.75 and to 0.704 at 1, where the
+  // faces clips also lost 142 frames. So brightness stays in.
   const cv::Matx33d keep_hue = cv::Matx33d::eye() - kBrightnessRemoved * cv::Matx33d(0.114, 0.587, 0.299,
                                                                         0.114, 0.587, 0.299,
                                                                         0.114, 0.587, 0.299);
