@@ -139,7 +139,10 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
   // the dark meet the lip, the step must also be at least 0.4 of the strongest one there;
   // below it a tongue may meet the lip with far less contrast than the dark behind it.
   const double lip_px = curve == Curve::kInnerUpper ? g.upper - g.inner_upper : g.lower - g.inner_lower;
-  const double margin = std::max(1.0, 0.25 * lip_px);
+  // The scan starts this far inside the lip's outer edge: beyond the blur of that edge
+  // (and the ~1.5 px the search's outer contour may lie past it), else that edge is the
+  // first step met and the whole lip reads as gap (GRID's brbk7n, 40 px: 22.7 px for 10).
+  const double margin = std::max(1.0, 0.25 * lip_px) + 1.5;
   double shift = 0.0;
   {
     constexpr double kHalfWindowPx = 1.25;  // a blurred step's width, not a ramp's

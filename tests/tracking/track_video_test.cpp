@@ -232,6 +232,32 @@ TEST(TrackVideo, NeverLosesTheMouthOnGrid) {
   EXPECT_EQ(clips, 11);
 }
 
+// A clear gap's lower edge is read from the colour steps met coming up from the lower lip;
+// the scan started so near the lip's outer edge that at GRID's 40 px that edge's own blur
+// was the first step met, and the whole lower lip read as gap (brbk7n frame 31 by eye:
+// 22.7 px where the gap is about 10; the landmark net reads 13.2). Base → now on these
+// frames: brbk7n 16.5–22.7 → 9.5–13.7, sbia1a 13.0–13.4 → 6.0–6.3, lbbc2a 19.7 → 10.3.
+TEST(TrackVideo, GridLowerLipIsNotReadAsGap) {
+  const fs::path grid = fs::path(DVM_SHARED_MEDIA) / "grid";
+  if (!fs::exists(grid)) GTEST_SKIP() << "no shared media at " << grid;
+  struct Case {
+    const char* clip;
+    std::vector<int> frames;
+    double most;
+  };
+  for (const Case& c : {Case{"brbk7n.mpg", {29, 30, 31, 32, 45, 46, 47}, 15.0},
+                        Case{"sbia1a.mpg", {45, 46}, 9.0}, Case{"lbbc2a.mpg", {8}, 14.0}}) {
+    TrackVideoOptions options;
+    options.input = (grid / c.clip).string();
+    const TrackVideoResult result = TrackVideo(options);
+    for (const int k : c.frames) {
+      ASSERT_LT(static_cast<size_t>(k), result.track.frames.size());
+      EXPECT_LT(result.track.frames[k].values[1], c.most) << c.clip << " frame " << k;
+      EXPECT_GT(result.track.frames[k].values[1], 4.0) << c.clip << " frame " << k;
+    }
+  }
+}
+
 // The tips reach beyond the lip colour by what blur can hide, and each frame starts from the
 // template's own corners: fed back, and unbounded on the skin's fold beyond a real mouth's
 // corner, they drifted out frame after frame (lbbc2a 10.4 px wider on average, 19.5 at
