@@ -135,13 +135,11 @@ struct RenderCase {
   double blur;
 };
 
-constexpr const char* kFacePhoto = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
-
 ErrorStats RunRendered(const fs::path& dir, const RenderCase& c, unsigned seed, int frames) {
   dvm::render::SceneOptions scene;
   scene.mouth_width_px = c.mw0_px;
   if (c.photo) {
-    scene.face_path = kFacePhoto;
+    scene.face_path = dvm::render::kSampleFacePhoto;
     scene.width_px = std::max(320, static_cast<int>(5.4 * c.mw0_px) & ~1);
     scene.height_px = (scene.width_px * 3 / 4) & ~1;
   } else {
@@ -199,7 +197,7 @@ void RenderedAccuracy(const fs::path& dir, int frames, int seeds) {
   std::printf("accuracy on dvm render's mouths (H.264 CRF 23, %d frames a run, %d seeds)\n", frames, seeds);
   std::printf("%6s %-6s %-6s %5s %4s | %7s %7s %7s %7s %7s %7s | %6s %5s\n", "MW0", "face", "motion", "noise",
               "blur", "width", "opening", "bias", "upper", "lower", "p99op", "closed", "lost");
-  const bool photo = fs::exists(kFacePhoto);
+  const bool photo = fs::exists(dvm::render::kSampleFacePhoto);
   std::vector<RenderCase> cases = {
       {40, false, false, 2, 0.6}, {100, false, false, 2, 0.6}, {100, false, true, 6, 1.0}, {160, false, true, 6, 1.2},
   };
@@ -218,7 +216,7 @@ void RenderedAccuracy(const fs::path& dir, int frames, int seeds) {
                 sum.worst_p99, 100.0 * sum.worst_closed, sum.mean.lost);
     std::fflush(stdout);
   }
-  if (!photo) std::printf("(no photo case: %s missing; install facedetect)\n", kFacePhoto);
+  if (!photo) std::printf("(no photo case: %s missing; install facedetect)\n", dvm::render::kSampleFacePhoto);
   std::printf("targets: >=100 px: width <= 1.0, opening <= 0.5, upper/lower <= 0.8, p99 opening <= 2, "
               "no lost; 40 px: width <= 1.0, opening <= 0.5; closed ok >= 95 %%\n\n");
 }

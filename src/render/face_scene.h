@@ -35,6 +35,10 @@
 
 namespace dvm::render {
 
+// Debian's facedetect sample photo (package facedetect), the face SceneOptions' mouth
+// defaults are measured on; tests and benches render on it when it is installed.
+inline constexpr const char* kSampleFacePhoto = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
+
 // The four SPEC parameters in MW0 units.
 struct MouthParametersMw {
   double width = 1.0;

@@ -15,13 +15,12 @@
 #include "pair_corpus.h"
 #include "pipeline/corpus_builder.h"
 #include "render/corpus_renderer.h"
+#include "render/face_scene.h"
 
 namespace dvm::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
-
-const char* kFacePhoto = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
 
 void WriteNoFaceVideo(const std::string& d) {
   // Grey frames over the speech of a good recording.
@@ -44,14 +43,14 @@ void WriteNoFaceVideo(const std::string& d) {
 class VideoCorpus : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!fs::exists(kFacePhoto)) return;
+    if (!fs::exists(render::kSampleFacePhoto)) return;
     media::SilenceLibavLog();
     dir_ = new dvm::testing::TempDir;
     render::CorpusOptions options;
     options.render.scene.width_px = 320;
     options.render.scene.height_px = 240;
     options.render.scene.mouth_width_px = 60.0;
-    options.render.scene.face_path = kFacePhoto;
+    options.render.scene.face_path = render::kSampleFacePhoto;
     options.render.scene.noise_sigma = 1.0;
     const auto list = render::ParseSyllableList("a1\nba1\no1\n", "list.txt");
     render::RenderCorpus(list, testing::SampleReferenceModel(), options, Corpus());
@@ -62,7 +61,7 @@ class VideoCorpus : public ::testing::Test {
     dir_ = nullptr;
   }
   void SetUp() override {
-    if (!dir_) GTEST_SKIP() << "no face photo " << kFacePhoto << " (package facedetect)";
+    if (!dir_) GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
   }
   static std::string Corpus() { return dir_->File("corpus"); }
   static std::string ManifestPath() { return Corpus() + "/manifest.tsv"; }

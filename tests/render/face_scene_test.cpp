@@ -8,8 +8,6 @@
 namespace dvm::render {
 namespace {
 
-constexpr const char* kGraceHopper = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
-
 double Luminance(const uint8_t* p) { return 0.114 * p[0] + 0.587 * p[1] + 0.299 * p[2]; }
 
 // Simple image analysis, blind to the renderer's internals: the mouth interior is dark;
@@ -151,9 +149,9 @@ TEST(FaceScene, LightDriftChangesBrightnessSlowly) {
 }
 
 TEST(FaceScene, CompositesOntoAFacePhotograph) {
-  if (!std::filesystem::exists(kGraceHopper)) GTEST_SKIP() << kGraceHopper << " is missing";
+  if (!std::filesystem::exists(kSampleFacePhoto)) GTEST_SKIP() << kSampleFacePhoto << " is missing";
   SceneOptions options = Plain();
-  options.face_path = kGraceHopper;
+  options.face_path = kSampleFacePhoto;
   options.mouth_width_px = 60.0;
   FaceScene scene(options);
   media::VideoFrame open, closed;

@@ -51,13 +51,11 @@ TrackerOptions AroundTheMouth(const render::FrameTruth& truth, double mw0) {
 
 cv::Mat Image(media::VideoFrame& frame) { return cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()); }
 
-constexpr const char* kFacePhoto = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
-
 // The photo face at 320×240 around a 60 px mouth, noise of 2 grey levels: the sample
 // corpus' framing (dvm render-corpus --face … --mouth-width-px 60 --noise 2).
 render::SceneOptions PhotoScene(double blur_sigma_px) {
   render::SceneOptions scene;
-  scene.face_path = kFacePhoto;
+  scene.face_path = render::kSampleFacePhoto;
   scene.mouth_width_px = 60.0;
   scene.width_px = 320;
   scene.height_px = 240;
@@ -200,7 +198,9 @@ TEST(RenderedMouth, NarrowGapIsMeasuredAcrossTheWholeGap) {
 // crossings, it is within 0.27 px on each. (The lower edge of "o" itself reads 0.5 px out
 // either way.)
 TEST(RenderedMouth, CornerLineSplitsTheLipsOnThePhotoFace) {
-  if (!std::filesystem::exists(kFacePhoto)) GTEST_SKIP() << "no face photo " << kFacePhoto << " (package facedetect)";
+  if (!std::filesystem::exists(render::kSampleFacePhoto)) {
+    GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
+  }
   constexpr double kMw0 = 60.0;
   struct Vowel {
     const char* name;
@@ -292,7 +292,9 @@ TEST(RenderedMouth, RoundedMouthsNarrowGapIsMeasuredAcrossTheWholeGap) {
 // a property of camera and face, adapted over the track, leaves 0.07–0.88 (0.57): what
 // remains is the template's own, which comes back from a rounded vowel narrow.
 TEST(RenderedMouth, RestingWidthIsTheSameBeforeAndAfterASyllable) {
-  if (!std::filesystem::exists(kFacePhoto)) GTEST_SKIP() << "no face photo " << kFacePhoto << " (package facedetect)";
+  if (!std::filesystem::exists(render::kSampleFacePhoto)) {
+    GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
+  }
   constexpr double kMw0 = 60.0;
   // The sample reference model's a, o, u, e, i and ü.
   const render::MouthParametersMw vowels[] = {{0.95, 0.5, 0.18, 0.42}, {0.7, 0.33, 0.17, 0.32},
