@@ -57,6 +57,7 @@ struct SeedSummary {
   double worst_p99 = 0.0, worst_closed = 1.0;
   void Add(const ErrorStats& e, int seeds) {
     mean.mae_width += e.mae_width / seeds;
+    mean.mean_signed_width += e.mean_signed_width / seeds;
     mean.mae_opening += e.mae_opening / seeds;
     mean.mean_signed_opening += e.mean_signed_opening / seeds;
     mean.mae_upper += e.mae_upper / seeds;
@@ -103,8 +104,8 @@ ErrorStats RunDrawn(const fs::path& dir, const Case& c, unsigned seed, int frame
 
 void Accuracy(const fs::path& dir, int frames, int seeds) {
   std::printf("accuracy on drawn mouths (H.264 CRF 23, %d frames a run, %d seeds)\n", frames, seeds);
-  std::printf("%6s %-8s %5s %4s | %7s %7s %7s %7s %7s | %6s %5s\n", "width", "style", "noise", "blur",
-              "width", "opening", "upper", "lower", "p99op", "closed", "lost");
+  std::printf("%6s %-8s %5s %4s | %7s %7s %7s %7s %7s %7s | %6s %5s\n", "width", "style", "noise", "blur",
+              "width", "wbias", "opening", "upper", "lower", "p99op", "closed", "lost");
   const std::vector<Case> cases = {
       {40, DrawStyle::kSplines, 2, 0.6},  {40, DrawStyle::kEllipses, 2, 0.6},
       {40, DrawStyle::kSplines, 5, 0.9},  {100, DrawStyle::kSplines, 2, 0.6},
@@ -114,10 +115,10 @@ void Accuracy(const fs::path& dir, int frames, int seeds) {
   for (const Case& c : cases) {
     SeedSummary sum;
     for (int s = 0; s < seeds; ++s) sum.Add(RunDrawn(dir, c, 11u + static_cast<unsigned>(s), frames), seeds);
-    std::printf("%6.0f %-8s %5.1f %4.1f | %7.3f %7.3f %7.3f %7.3f %7.3f | %5.1f%% %5d\n", c.width_px,
+    std::printf("%6.0f %-8s %5.1f %4.1f | %7.3f %+7.3f %7.3f %7.3f %7.3f %7.3f | %5.1f%% %5d\n", c.width_px,
                 c.style == DrawStyle::kSplines ? "splines" : "ellipses", c.noise, c.blur, sum.mean.mae_width,
-                sum.mean.mae_opening, sum.mean.mae_upper, sum.mean.mae_lower, sum.worst_p99,
-                100.0 * sum.worst_closed, sum.mean.lost);
+                sum.mean.mean_signed_width, sum.mean.mae_opening, sum.mean.mae_upper, sum.mean.mae_lower,
+                sum.worst_p99, 100.0 * sum.worst_closed, sum.mean.lost);
     std::fflush(stdout);
   }
   std::printf("targets: >=100 px: width <= 1.0, opening <= 0.5, upper/lower <= 0.8, p99 opening <= 2, "
@@ -195,8 +196,8 @@ ErrorStats RunRendered(const fs::path& dir, const RenderCase& c, unsigned seed, 
 
 void RenderedAccuracy(const fs::path& dir, int frames, int seeds) {
   std::printf("accuracy on dvm render's mouths (H.264 CRF 23, %d frames a run, %d seeds)\n", frames, seeds);
-  std::printf("%6s %-6s %-6s %5s %4s | %7s %7s %7s %7s %7s %7s | %6s %5s\n", "MW0", "face", "motion", "noise",
-              "blur", "width", "opening", "bias", "upper", "lower", "p99op", "closed", "lost");
+  std::printf("%6s %-6s %-6s %5s %4s | %7s %7s %7s %7s %7s %7s %7s | %6s %5s\n", "MW0", "face", "motion",
+              "noise", "blur", "width", "wbias", "opening", "obias", "upper", "lower", "p99op", "closed", "lost");
   const bool photo = fs::exists(dvm::render::kSampleFacePhoto);
   std::vector<RenderCase> cases = {
       {40, false, false, 2, 0.6}, {100, false, false, 2, 0.6}, {100, false, true, 6, 1.0}, {160, false, true, 6, 1.2},
@@ -210,10 +211,10 @@ void RenderedAccuracy(const fs::path& dir, int frames, int seeds) {
   for (const RenderCase& c : cases) {
     SeedSummary sum;
     for (int s = 0; s < seeds; ++s) sum.Add(RunRendered(dir, c, 21u + static_cast<unsigned>(s), frames), seeds);
-    std::printf("%6.0f %-6s %-6s %5.1f %4.1f | %7.3f %7.3f %+7.3f %7.3f %7.3f %7.3f | %5.1f%% %5d\n", c.mw0_px,
-                c.photo ? "photo" : "plain", c.motion ? "yes" : "no", c.noise, c.blur, sum.mean.mae_width,
-                sum.mean.mae_opening, sum.mean.mean_signed_opening, sum.mean.mae_upper, sum.mean.mae_lower,
-                sum.worst_p99, 100.0 * sum.worst_closed, sum.mean.lost);
+    std::printf("%6.0f %-6s %-6s %5.1f %4.1f | %7.3f %+7.3f %7.3f %+7.3f %7.3f %7.3f %7.3f | %5.1f%% %5d\n",
+                c.mw0_px, c.photo ? "photo" : "plain", c.motion ? "yes" : "no", c.noise, c.blur,
+                sum.mean.mae_width, sum.mean.mean_signed_width, sum.mean.mae_opening, sum.mean.mean_signed_opening,
+                sum.mean.mae_upper, sum.mean.mae_lower, sum.worst_p99, 100.0 * sum.worst_closed, sum.mean.lost);
     std::fflush(stdout);
   }
   if (!photo) std::printf("(no photo case: %s missing; install facedetect)\n", dvm::render::kSampleFacePhoto);
