@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include <opencv2/core.hpp>
 
@@ -19,6 +21,26 @@ namespace {
 // Rows are formatted (by io::FormatTrack, the one track formatter) and written in chunks,
 // so a long input never holds its whole track in memory.
 constexpr size_t kChunkFrames = 256;
+
+// Frames while the mouth is not found (a face the cascade misses: turned, partly hidden,
+// coming into view) are held, up to this many bytes of pixels, and tracked backwards from
+// the frame where it is found again. Older ones go out as lost.
+constexpr size_t kHeldBytes = size_t{64} << 20;
+
+io::TrackFrame RowOf(const media::VideoFrame& frame, const MouthObservation& seen) {
+  io::TrackFrame row;
+  row.frame = frame.frame_index;
+  row.time_ms = frame.pts_ms;
+  row.values = {seen.measures.width_px, seen.measures.opening_px, seen.measures.upper_px, seen.measures.lower_px};
+  row.extra = {seen.lips.centre_x_px, seen.lips.centre_y_px, seen.lips.angle_rad};
+  row.confidence = seen.confidence;
+  row.ok = seen.ok;
+  return row;
+}
+
+double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
 
 class TrackCsvStream {
  public:
@@ -140,32 +162,62 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   TrackVideoResult result;
   result.track = EmptyTrack();
   double work_ms = 0.0;
+  auto emit = [&](const media::VideoFrame& frame, const MouthObservation& seen) {
+    const io::TrackFrame row = RowOf(frame, seen);
+    csv.Add(row);
+    overlay.Add(frame, seen);
+    if (options.keep_frames) result.track.frames.push_back(row);
+    if (!seen.ok) ++result.lost_frames;
+  };
+  // The frames since the mouth was last seen, with what the tracker saw (lost). A live
+  // source's frames go out as they come.
+  const bool hold = !source_options.live && options.input.rfind("v4l2:", 0) != 0;
+  std::deque<std::pair<media::VideoFrame, MouthObservation>> held;
+  size_t held_bytes = 0;
   media::VideoFrame frame;
   while (source->Next(&frame)) {
     const auto work_start = std::chrono::steady_clock::now();
     const cv::Mat image(frame.height, frame.width, CV_8UC3, frame.pixels.data());
     const MouthObservation seen = tracker.Track(image);
-    io::TrackFrame row;
-    row.frame = frame.frame_index;
-    row.time_ms = frame.pts_ms;
-    row.values = {seen.measures.width_px, seen.measures.opening_px, seen.measures.upper_px,
-                  seen.measures.lower_px};
-    row.extra = {seen.lips.centre_x_px, seen.lips.centre_y_px, seen.lips.angle_rad};
-    row.confidence = seen.confidence;
-    row.ok = seen.ok;
-    csv.Add(row);
-    const double frame_work_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - work_start).count();
+    const double frame_work_ms = MillisecondsSince(work_start);
     work_ms += frame_work_ms;
     result.max_work_ms = std::max(result.max_work_ms, frame_work_ms);
-    overlay.Add(frame, seen);
-    if (options.keep_frames) result.track.frames.push_back(row);
+    if (seen.ok && !held.empty()) {
+      // Backwards from here, on a copy of the tracker as this frame left it, until its
+      // first poor fit (the forward tracker counts several before it calls the mouth
+      // lost); the frames before that stay lost.
+      LipTracker backward = tracker;
+      for (auto it = held.rbegin(); it != held.rend(); ++it) {
+        const auto step_start = std::chrono::steady_clock::now();
+        const MouthObservation back =
+            backward.Track(cv::Mat(it->first.height, it->first.width, CV_8UC3, it->first.pixels.data()));
+        const double step_ms = MillisecondsSince(step_start);
+        work_ms += step_ms;
+        result.max_work_ms = std::max(result.max_work_ms, step_ms);
+        if (!back.ok || back.confidence < tracker_options.lost_confidence) break;
+        it->second = back;
+      }
+      for (const auto& [held_frame, held_seen] : held) emit(held_frame, held_seen);
+      held.clear();
+      held_bytes = 0;
+    }
+    if (seen.ok || !hold) {
+      emit(frame, seen);
+    } else {
+      held.emplace_back(frame, seen);
+      held_bytes += frame.pixels.size();
+      while (held_bytes > kHeldBytes) {
+        emit(held.front().first, held.front().second);
+        held_bytes -= held.front().first.pixels.size();
+        held.pop_front();
+      }
+    }
     ++result.frames;
-    if (!seen.ok) ++result.lost_frames;
     if (options.progress && result.frames % 25 == 0) {
       options.progress({result.frames, frame.pts_ms, result.lost_frames});
     }
   }
+  for (const auto& [held_frame, held_seen] : held) emit(held_frame, held_seen);
   result.source = source->report();
   if (result.frames == 0) {
     throw std::runtime_error("'" + source->name() + "': no video frame could be decoded");

@@ -3,7 +3,8 @@
 // pipe, FIFO or V4L2 camera), the lip tracker on every frame, the track CSV (SPEC §3)
 // streamed to disk as it grows (so memory stays flat however long the input) and
 // committed atomically at the end, and optionally an MP4 with the fitted template drawn
-// on every frame.
+// on every frame. Frames where the mouth is lost are held (bounded) and tracked backwards
+// from where it is found again, except from a live source.
 //
 //   dvm::tracking::TrackVideoOptions options;
 //   options.input = "talk.mp4";

@@ -1,24 +1,27 @@
 // The tracker on `dvm render`'s own faces: the start finds both lips, a wide-open mouth's
 // stretched lower lip is measured, a thin gap showing teeth reads open, a narrow gap's
 // edges are not read into the lips (nor a rounded mouth's), the corner line splits the
-// lips where they meet, and a resting mouth reads the same width either side of a
-// syllable.
+// lips where they meet, a resting mouth reads the same width either side of a syllable,
+// and frames where the face or mouth is not found are tracked backwards from where it is.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iterator>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "media/video_reader.h"
 #include "render/face_scene.h"
 #include "tracking/drawn_mouth.h"
 #include "tracking/lip_tracker.h"
+#include "tracking/track_video.h"
 #include "tracking/video_fixtures.h"
 
 namespace dvm::tracking {
@@ -339,6 +342,79 @@ TEST(RenderedMouth, RestingWidthIsTheSameBeforeAndAfterASyllable) {
     change_sum += change;
   }
   EXPECT_LT(change_sum / std::size(vowels), 0.65);
+}
+
+// The photo face speaking "a a a", 40 frames, with `hide` deciding which frames have their
+// eyes (everything above half-way from the nose's tip to the mouth) or their mouth covered.
+struct CoveredClip {
+  std::vector<render::FrameTruth> truths;
+  TrackVideoResult result;
+};
+enum class Cover { kNone, kEyes, kMouth };
+CoveredClip TrackCovered(const std::function<Cover(int)>& hide) {
+  render::FaceScene face(PhotoScene(0.6));
+  media::VideoFrame frame;
+  std::vector<cv::Mat> frames;
+  CoveredClip clip;
+  for (int k = 0; k < 40; ++k) {
+    const double f = std::clamp(1.0 - std::abs(k % 13 - 6) / 6.0, 0.0, 1.0);
+    clip.truths.push_back(face.Render(40.0 * k, FromRest({0.95, 0.5, 0.18, 0.42}, f), &frame));
+    const render::FrameTruth& truth = clip.truths.back();
+    cv::Mat image = Image(frame).clone();
+    const int nose = static_cast<int>(truth.pose.centre_y_px - 0.5 * truth.mw0_px);
+    if (hide(k) == Cover::kEyes) {
+      cv::rectangle(image, cv::Rect(0, 0, image.cols, nose), cv::Scalar(40, 40, 40), cv::FILLED);
+    } else if (hide(k) == Cover::kMouth) {
+      cv::rectangle(image, cv::Rect(0, nose, image.cols, image.rows - nose), cv::Scalar(40, 40, 40), cv::FILLED);
+    }
+    frames.push_back(image);
+  }
+  testing::ScratchDir dir;
+  TrackVideoOptions options;
+  options.input = (dir.path() / "covered.mp4").string();
+  testing::WriteVideo(options.input, frames, 23);
+  clip.result = TrackVideo(options);
+  return clip;
+}
+
+// Frames where the mouth is not found are tracked backwards from where it is: here the
+// eyes are hidden for the first 8 frames, so the cascade finds no face there (without the
+// backward pass the first 10 went out lost: the search is every 5th frame).
+TEST(RenderedMouth, FramesBeforeTheFaceIsFoundAreTrackedBackwards) {
+  if (!std::filesystem::exists(render::kSampleFacePhoto)) {
+    GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
+  }
+  const CoveredClip clip = TrackCovered([](int k) { return k < 8 ? Cover::kEyes : Cover::kNone; });
+  ASSERT_EQ(clip.result.track.frames.size(), clip.truths.size());
+  EXPECT_EQ(clip.result.lost_frames, 0);
+  for (size_t k = 0; k < clip.truths.size(); ++k) {
+    const io::TrackFrame& row = clip.result.track.frames[k];
+    EXPECT_EQ(row.frame, static_cast<long>(k));
+    ASSERT_TRUE(row.ok) << "frame " << k;
+    EXPECT_NEAR(row.values[0], clip.truths[k].shape_px.width_px, 2.0) << "frame " << k;
+    EXPECT_NEAR(row.values[1], clip.truths[k].shape_px.opening_px, 1.0) << "frame " << k;
+  }
+}
+
+// After a loss too, but the backward pass stops at its first poor fit: the mouth covered
+// on frames 8–19 stays lost, and every frame from its return on is tracked.
+TEST(RenderedMouth, FramesAfterALossAreTrackedBackwardsToIt) {
+  if (!std::filesystem::exists(render::kSampleFacePhoto)) {
+    GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
+  }
+  const CoveredClip clip =
+      TrackCovered([](int k) { return k >= 8 && k < 20 ? Cover::kMouth : Cover::kNone; });
+  ASSERT_EQ(clip.result.track.frames.size(), clip.truths.size());
+  for (size_t k = 0; k < clip.truths.size(); ++k) {
+    const io::TrackFrame& row = clip.result.track.frames[k];
+    if (k >= 8 && k < 20) {
+      EXPECT_FALSE(row.ok) << "covered frame " << k;
+      continue;
+    }
+    ASSERT_TRUE(row.ok) << "frame " << k;
+    EXPECT_NEAR(row.values[0], clip.truths[k].shape_px.width_px, 2.0) << "frame " << k;
+    EXPECT_NEAR(row.values[1], clip.truths[k].shape_px.opening_px, 1.0) << "frame " << k;
+  }
 }
 
 }  // namespace
