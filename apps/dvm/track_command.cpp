@@ -84,11 +84,14 @@ int main(int argc, char** argv) {
         if (terminal) std::cerr << "\n";
         for (const std::string& message : result.source.messages) std::cerr << message << "\n";
         if (result.source.frames_damaged > 0 || result.source.frames_dropped > 0 ||
-            result.lost_frames > 0 || terminal) {
+            result.lost_frames > 0 || result.backward_frames > 0 || terminal) {
           std::cerr << options.input << ": " << result.frames << " frames tracked, "
                     << result.lost_frames << " lost, " << result.source.frames_damaged
-                    << " damaged and skipped, " << result.source.frames_dropped
-                    << " dropped (live)\n";
+                    << " damaged and skipped, " << result.source.frames_dropped << " dropped (live)";
+          if (result.backward_frames > 0) {
+            std::cerr << "; " << result.backward_frames << " of them tracked backwards from where the mouth was found";
+          }
+          std::cerr << "\n";
         }
       });
 }

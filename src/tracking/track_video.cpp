@@ -196,6 +196,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
         result.max_work_ms = std::max(result.max_work_ms, step_ms);
         if (!back.ok || back.confidence < tracker_options.lost_confidence) break;
         it->second = back;
+        ++result.backward_frames;
       }
       for (const auto& [held_frame, held_seen] : held) emit(held_frame, held_seen);
       held.clear();

@@ -54,6 +54,7 @@ struct TrackVideoResult {
   io::Track track;  // parameters and extra columns always; frames when keep_frames
   long frames = 0;
   long lost_frames = 0;
+  long backward_frames = 0;  // of the tracked ones, found by tracking backwards
   media::FrameSourceReport source;  // damaged and dropped frames, messages
   double seconds = 0.0;             // wall time of the whole run
   // Tracking work per frame (fit, colour update, CSV row; not decoding), ms.

@@ -387,6 +387,7 @@ TEST(RenderedMouth, FramesBeforeTheFaceIsFoundAreTrackedBackwards) {
   const CoveredClip clip = TrackCovered([](int k) { return k < 8 ? Cover::kEyes : Cover::kNone; });
   ASSERT_EQ(clip.result.track.frames.size(), clip.truths.size());
   EXPECT_EQ(clip.result.lost_frames, 0);
+  EXPECT_EQ(clip.result.backward_frames, 10);
   for (size_t k = 0; k < clip.truths.size(); ++k) {
     const io::TrackFrame& row = clip.result.track.frames[k];
     EXPECT_EQ(row.frame, static_cast<long>(k));
