@@ -22,11 +22,6 @@ namespace {
 // so a long input never holds its whole track in memory.
 constexpr size_t kChunkFrames = 256;
 
-// Frames while the mouth is not found (a face the cascade misses: turned, partly hidden,
-// coming into view) are held, up to this many bytes of pixels, and tracked backwards from
-// the frame where it is found again. Older ones go out as lost.
-constexpr size_t kHeldBytes = size_t{64} << 20;
-
 io::TrackFrame RowOf(const media::VideoFrame& frame, const MouthObservation& seen) {
   io::TrackFrame row;
   row.frame = frame.frame_index;
@@ -169,9 +164,12 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
     if (options.keep_frames) result.track.frames.push_back(row);
     if (!seen.ok) ++result.lost_frames;
   };
-  // The frames since the mouth was last seen, with what the tracker saw (lost). A live
-  // source's frames go out as they come.
-  const bool hold = !source_options.live && options.input.rfind("v4l2:", 0) != 0;
+  // The frames since the mouth was last seen (a face the cascade misses: turned, partly
+  // hidden, coming into view), with what the tracker saw (lost), up to hold_bytes of
+  // pixels; once it is found they are tracked backwards from there. A live source's frames
+  // go out as they come.
+  const bool hold =
+      options.hold_bytes > 0 && !source_options.live && options.input.rfind("v4l2:", 0) != 0;
   std::deque<std::pair<media::VideoFrame, MouthObservation>> held;
   size_t held_bytes = 0;
   media::VideoFrame frame;
@@ -207,7 +205,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
     } else {
       held.emplace_back(frame, seen);
       held_bytes += frame.pixels.size();
-      while (held_bytes > kHeldBytes) {
+      while (held_bytes > options.hold_bytes) {
         emit(held.front().first, held.front().second);
         held_bytes -= held.front().first.pixels.size();
         held.pop_front();

@@ -17,6 +17,7 @@
 // midpoint, image pixels with pixel centres at integer coordinates), angle_rad (corner line,
 // clockwise on screen), confidence, status (ok / lost).
 
+#include <cstddef>
 #include <functional>
 #include <string>
 
@@ -44,6 +45,9 @@ struct TrackVideoOptions {
   bool corner_tips = true;    // see FitOptions::corner_tips
   media::FrameSourceOptions source;  // live mode, capture size and fps, threads
   bool keep_frames = true;    // result.track.frames holds every frame (off for long runs)
+  // Pixels of the frames held while the mouth is lost, to be tracked backwards once it is
+  // found (older ones go out lost); 0 holds none. Live sources never hold.
+  size_t hold_bytes = size_t{64} << 20;
   int overlay_crf = 20;
   std::function<void(const TrackProgress&)> progress;  // called every 25 frames
 

@@ -351,7 +351,7 @@ struct CoveredClip {
   TrackVideoResult result;
 };
 enum class Cover { kNone, kEyes, kMouth };
-CoveredClip TrackCovered(const std::function<Cover(int)>& hide) {
+CoveredClip TrackCovered(const std::function<Cover(int)>& hide, size_t hold_frames = 1000) {
   render::FaceScene face(PhotoScene(0.6));
   media::VideoFrame frame;
   std::vector<cv::Mat> frames;
@@ -373,6 +373,7 @@ CoveredClip TrackCovered(const std::function<Cover(int)>& hide) {
   TrackVideoOptions options;
   options.input = (dir.path() / "covered.mp4").string();
   testing::WriteVideo(options.input, frames, 23);
+  options.hold_bytes = hold_frames * frames.front().total() * 3;
   clip.result = TrackVideo(options);
   return clip;
 }
@@ -394,6 +395,22 @@ TEST(RenderedMouth, FramesBeforeTheFaceIsFoundAreTrackedBackwards) {
     ASSERT_TRUE(row.ok) << "frame " << k;
     EXPECT_NEAR(row.values[0], clip.truths[k].shape_px.width_px, 2.0) << "frame " << k;
     EXPECT_NEAR(row.values[1], clip.truths[k].shape_px.opening_px, 1.0) << "frame " << k;
+  }
+}
+
+// No more frames are held than hold_bytes allows: with room for 3, the first 7 of the 10
+// frames before the face is found go out lost, in order, and the last 3 are tracked.
+TEST(RenderedMouth, FramesHeldWhileTheFaceIsNotFoundAreBounded) {
+  if (!std::filesystem::exists(render::kSampleFacePhoto)) {
+    GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
+  }
+  const CoveredClip clip = TrackCovered([](int k) { return k < 8 ? Cover::kEyes : Cover::kNone; }, 3);
+  ASSERT_EQ(clip.result.track.frames.size(), clip.truths.size());
+  EXPECT_EQ(clip.result.lost_frames, 7);
+  EXPECT_EQ(clip.result.backward_frames, 3);
+  for (size_t k = 0; k < clip.truths.size(); ++k) {
+    EXPECT_EQ(clip.result.track.frames[k].frame, static_cast<long>(k));
+    EXPECT_EQ(clip.result.track.frames[k].ok, k >= 7) << "frame " << k;
   }
 }
 
