@@ -66,6 +66,7 @@ class V4l2Source final : public FrameSource {
   double nominal_fps() const override { return fps_; }
   double stream_start_ms() const override { return 0.0; }
   const std::string& name() const override { return name_; }
+  bool live() const override { return true; }
 
  private:
   // Waits for the newest buffer and converts it; false when it had to be skipped.

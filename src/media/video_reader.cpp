@@ -87,6 +87,7 @@ class DecodedSource final : public FrameSource {
     return have_start_ ? static_cast<double>(start_pts_) * time_base_s_ * 1000.0 : 0.0;
   }
   const std::string& name() const override { return name_; }
+  bool live() const override { return false; }
 
  private:
   // Sends the next packet of our stream to the decoder (or the flush at the end).
@@ -230,6 +231,7 @@ class LiveSource final : public FrameSource {
   double nominal_fps() const override { return fps_; }
   double stream_start_ms() const override { return start_ms_; }
   const std::string& name() const override { return name_; }
+  bool live() const override { return true; }
 
  private:
   void Produce() {

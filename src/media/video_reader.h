@@ -98,6 +98,9 @@ class FrameSource {
   virtual double stream_start_ms() const = 0;
   // What was opened, for messages ("clip.mp4", "stdin", "v4l2:/dev/video0").
   virtual const std::string& name() const = 0;
+  // Frames come in real time (a camera, or a file or pipe read in live mode): a consumer
+  // that falls behind loses them.
+  virtual bool live() const = 0;
 };
 
 // Turns FFmpeg's own console messages off (process-wide): damage is reported through

@@ -168,8 +168,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   // hidden, coming into view), with what the tracker saw (lost), up to hold_bytes of
   // pixels; once it is found they are tracked backwards from there. A live source's frames
   // go out as they come.
-  const bool hold =
-      options.hold_bytes > 0 && !source_options.live && options.input.rfind("v4l2:", 0) != 0;
+  const bool hold = options.hold_bytes > 0 && !source->live();
   std::deque<std::pair<media::VideoFrame, MouthObservation>> held;
   size_t held_bytes = 0;
   media::VideoFrame frame;

@@ -59,6 +59,7 @@ TEST(VideoReader, FileFramesCarryStreamTimestampsAndIndices) {
   auto source = OpenFrameSource(path, options);
   EXPECT_NEAR(source->nominal_fps(), 25.0, 1e-6);
   EXPECT_NEAR(source->stream_start_ms(), 0.0, 1e-6);
+  EXPECT_FALSE(source->live());
   VideoFrame frame;
   int count = 0;
   while (source->Next(&frame)) {
@@ -213,6 +214,7 @@ TEST(VideoReader, LiveModeDropsWhatASlowConsumerCannotTake) {
   options.format = PixelFormat::kGray8;
   options.live = true;
   auto source = OpenFrameSource(fifo.string(), options);
+  EXPECT_TRUE(source->live());
   VideoFrame frame;
   long seen = 0, last_index = -1;
   while (source->Next(&frame)) {
