@@ -67,6 +67,17 @@ render::SceneOptions PhotoScene(double blur_sigma_px) {
   return scene;
 }
 
+// The tests on `dvm render`'s photo face (the sample corpus' face), skipped where the
+// photo's package is not installed.
+class RenderedPhotoFace : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(render::kSampleFacePhoto)) {
+      GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
+    }
+  }
+};
+
 // The share f of the way from the resting mouth to `shape`.
 render::MouthParametersMw FromRest(const render::MouthParametersMw& shape, double f) {
   const render::MouthParametersMw rest{1.0, 0.0, 0.13, 0.15};
@@ -200,10 +211,7 @@ TEST(RenderedMouth, NarrowGapIsMeasuredAcrossTheWholeGap) {
 // too large (the learned "u" upper was 0.036 MW0 off). Halfway between the ½-cover
 // crossings, it is within 0.27 px on each. (The lower edge of "o" itself reads 0.5 px out
 // either way.)
-TEST(RenderedMouth, CornerLineSplitsTheLipsOnThePhotoFace) {
-  if (!std::filesystem::exists(render::kSampleFacePhoto)) {
-    GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
-  }
+TEST_F(RenderedPhotoFace, CornerLineSplitsTheLipsOnThePhotoFace) {
   constexpr double kMw0 = 60.0;
   struct Vowel {
     const char* name;
@@ -294,10 +302,7 @@ TEST(RenderedMouth, RoundedMouthsNarrowGapIsMeasuredAcrossTheWholeGap) {
 // the corpus such differences taught the fitter a "d" 0.045 MW0 narrow. The reach kept as
 // a property of camera and face, adapted over the track, leaves 0.07–0.88 (0.57): what
 // remains is the template's own, which comes back from a rounded vowel narrow.
-TEST(RenderedMouth, RestingWidthIsTheSameBeforeAndAfterASyllable) {
-  if (!std::filesystem::exists(render::kSampleFacePhoto)) {
-    GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
-  }
+TEST_F(RenderedPhotoFace, RestingWidthIsTheSameBeforeAndAfterASyllable) {
   constexpr double kMw0 = 60.0;
   // The sample reference model's a, o, u, e, i and ü.
   const render::MouthParametersMw vowels[] = {{0.95, 0.5, 0.18, 0.42}, {0.7, 0.33, 0.17, 0.32},
@@ -381,10 +386,7 @@ CoveredClip TrackCovered(const std::function<Cover(int)>& hide, size_t hold_fram
 // Frames where the mouth is not found are tracked backwards from where it is: here the
 // eyes are hidden for the first 8 frames, so the cascade finds no face there (without the
 // backward pass the first 10 went out lost: the search is every 5th frame).
-TEST(RenderedMouth, FramesBeforeTheFaceIsFoundAreTrackedBackwards) {
-  if (!std::filesystem::exists(render::kSampleFacePhoto)) {
-    GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
-  }
+TEST_F(RenderedPhotoFace, FramesBeforeTheFaceIsFoundAreTrackedBackwards) {
   const CoveredClip clip = TrackCovered([](int k) { return k < 8 ? Cover::kEyes : Cover::kNone; });
   ASSERT_EQ(clip.result.track.frames.size(), clip.truths.size());
   EXPECT_EQ(clip.result.lost_frames, 0);
@@ -400,10 +402,7 @@ TEST(RenderedMouth, FramesBeforeTheFaceIsFoundAreTrackedBackwards) {
 
 // No more frames are held than hold_bytes allows: with room for 3, the first 7 of the 10
 // frames before the face is found go out lost, in order, and the last 3 are tracked.
-TEST(RenderedMouth, FramesHeldWhileTheFaceIsNotFoundAreBounded) {
-  if (!std::filesystem::exists(render::kSampleFacePhoto)) {
-    GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
-  }
+TEST_F(RenderedPhotoFace, FramesHeldWhileTheFaceIsNotFoundAreBounded) {
   const CoveredClip clip = TrackCovered([](int k) { return k < 8 ? Cover::kEyes : Cover::kNone; }, 3);
   ASSERT_EQ(clip.result.track.frames.size(), clip.truths.size());
   EXPECT_EQ(clip.result.lost_frames, 7);
@@ -416,10 +415,7 @@ TEST(RenderedMouth, FramesHeldWhileTheFaceIsNotFoundAreBounded) {
 
 // After a loss too, but the backward pass stops at its first poor fit: the mouth covered
 // on frames 8–19 stays lost, and every frame from its return on is tracked.
-TEST(RenderedMouth, FramesAfterALossAreTrackedBackwardsToIt) {
-  if (!std::filesystem::exists(render::kSampleFacePhoto)) {
-    GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
-  }
+TEST_F(RenderedPhotoFace, FramesAfterALossAreTrackedBackwardsToIt) {
   const CoveredClip clip =
       TrackCovered([](int k) { return k >= 8 && k < 20 ? Cover::kMouth : Cover::kNone; });
   ASSERT_EQ(clip.result.track.frames.size(), clip.truths.size());
