@@ -45,6 +45,17 @@ double Percentile(std::vector<double> values, double fraction) {
 
 double Luma(const cv::Vec3d& bgr) { return 0.114 * bgr[0] + 0.587 * bgr[1] + 0.299 * bgr[2]; }
 
+void DropGapPixels(std::vector<cv::Vec3d>* lip) {
+  if (lip->size() <= 8) return;
+  std::vector<double> luma;
+  luma.reserve(lip->size());
+  for (const cv::Vec3d& colour : *lip) luma.push_back(Luma(colour));
+  std::nth_element(luma.begin(), luma.begin() + static_cast<long>(luma.size() / 2), luma.end());
+  const double floor = 0.65 * luma[luma.size() / 2];
+  const auto dark = [floor](const cv::Vec3d& colour) { return Luma(colour) < floor; };
+  lip->erase(std::remove_if(lip->begin(), lip->end(), dark), lip->end());
+}
+
 bool LipColourModel::Learn(const ColourSamples& samples, double rate) {
   if (samples.lip.rows < kMinSamples || samples.skin.rows < kMinSamples) return false;
   rate = std::clamp(rate, 0.0, 1.0);

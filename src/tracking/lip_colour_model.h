@@ -22,6 +22,8 @@
 // lower one), so the interior score is made twice, against each lip's own levels: the
 // template reads the upper one above the gap and the lower one below it.
 
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 namespace dvm::tracking {
@@ -75,5 +77,9 @@ class LipColourModel {
 };
 
 double Luma(const cv::Vec3d& bgr);
+
+// Takes out of one lip's colour samples the pixels much darker than their median (below
+// 0.65 of its luma): a gap between the lips that the sampled region took in, not lip.
+void DropGapPixels(std::vector<cv::Vec3d>* lip);
 
 }  // namespace dvm::tracking

@@ -44,8 +44,11 @@ cv::Mat Rows(const std::vector<cv::Vec3d>& colours) {
 }
 
 // The colour samples of a mouth start: upper-lip rows first, no interior yet.
-ColourSamples Samples(std::vector<cv::Vec3d> upper_lip, const std::vector<cv::Vec3d>& lower_lip,
+ColourSamples Samples(std::vector<cv::Vec3d> upper_lip, std::vector<cv::Vec3d> lower_lip,
                       const std::vector<cv::Vec3d>& skin) {
+  // The dark gap of an open mouth is not lip (a guess from the face's proportions spans it).
+  DropGapPixels(&upper_lip);
+  DropGapPixels(&lower_lip);
   ColourSamples samples;
   samples.upper_lip_rows = static_cast<int>(upper_lip.size());
   upper_lip.insert(upper_lip.end(), lower_lip.begin(), lower_lip.end());
@@ -195,7 +198,7 @@ std::optional<MouthStart> MouthFinder::FindMouth(const cv::Mat& bgr, const cv::R
       }
     }
   }
-  start.samples = Samples(std::move(lips), lower_lips, skin_pixels);
+  start.samples = Samples(std::move(lips), std::move(lower_lips), skin_pixels);
   return start;
 }
 
@@ -226,7 +229,7 @@ MouthStart MouthFinder::GuessFromFace(const cv::Mat& bgr, const cv::Rect& face) 
       }
     }
   }
-  start.samples = Samples(std::move(lips), lower_lips, skin);
+  start.samples = Samples(std::move(lips), std::move(lower_lips), skin);
   return start;
 }
 

@@ -454,16 +454,8 @@ ColourSamples TemplateFitter::SampleColours(const cv::Mat& bgr, const LipTemplat
   }
   // Lip-band pixels much darker than their lip's median are a gap the inner contour
   // missed, not lip: keep them out of the lip colours.
-  for (std::vector<cv::Vec3d>* part : {&lip, &lower_lip}) {
-    if (part->size() <= 8) continue;
-    std::vector<double> luma;
-    for (const cv::Vec3d& colour : *part) luma.push_back(Luma(colour));
-    std::nth_element(luma.begin(), luma.begin() + static_cast<long>(luma.size() / 2), luma.end());
-    const double floor = 0.65 * luma[luma.size() / 2];
-    part->erase(std::remove_if(part->begin(), part->end(),
-                               [floor](const cv::Vec3d& colour) { return Luma(colour) < floor; }),
-                part->end());
-  }
+  DropGapPixels(&lip);
+  DropGapPixels(&lower_lip);
   const int upper_rows = static_cast<int>(lip.size());
   lip.insert(lip.end(), lower_lip.begin(), lower_lip.end());
   auto to_mat = [](const std::vector<cv::Vec3d>& colours) {

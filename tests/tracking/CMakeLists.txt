@@ -1,9 +1,10 @@
 # Tracker tests: drawn mouths with known truth (drawn_mouth.cpp, shared with the bench),
-# the frame sources (file, damaged file, pipe, live FIFO), GRID when present, and the
-# tracker on `dvm render`'s own faces.
+# the mouth finder's start, the frame sources (file, damaged file, pipe, live FIFO), GRID
+# when present, and the tracker on `dvm render`'s own faces.
 if(TARGET dvm::tracking)
   dvm_add_test(NAME tracking
-    SOURCES drawn_mouth.cpp lip_template_test.cpp template_fitter_test.cpp template_patch_test.cpp
+    SOURCES drawn_mouth.cpp lip_template_test.cpp mouth_finder_test.cpp template_fitter_test.cpp
+            template_patch_test.cpp
             track_video_test.cpp
             video_reader_test.cpp
     LIBS dvm::tracking dvm::media dvm::io)
