@@ -58,6 +58,7 @@ class LipColourModel {
   double lip_luma() const { return lip_luma_; }
   double dark_luma() const { return dark_luma_; }
   double teeth_luma() const { return teeth_luma_; }
+  double skin_luma() const { return skin_luma_; }
 
  private:
   void Update();

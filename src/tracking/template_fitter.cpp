@@ -21,6 +21,11 @@ namespace {
 constexpr double kMaxUpperShare = 1.0;
 constexpr double kMaxLowerShare = 1.6;
 
+// An upper lip thinner than this share of the lower may have left teeth out (see
+// RaiseTopOverTeeth), which are taken in only when brighter than the skin by this much.
+constexpr double kThinUpperShare = 0.35;
+constexpr double kTeethOverSkin = 15.0;
+
 // A gap at least this tall has edges whose colour can be read on both sides of each...
 constexpr double kClearGapPx = 5.0;
 // ...but below this share of the width (the unrounded mouth's: see Fit) its edges come
@@ -62,6 +67,31 @@ int Scan(const EnergyFn& energy, const AssignFn& assign, double lo, double hi,
   }
   *x = best_x;
   return evaluations;
+}
+
+// Puts the gap's top `upper` px above the corner line and its bottom `lower` px below.
+void SetGapEdges(double upper, double lower, Params* p) {
+  (*p)[kOpening] = std::max(0.0, upper + lower);
+  (*p)[kInnerMid] = 0.5 * (lower - upper);
+}
+
+// The mean brightness of the gap's middle half (patch pixels between the inner contours).
+double MeanGapLuma(const Patch& patch, const Geometry& g) {
+  double sum = 0.0;
+  int count = 0;
+  for (int i = 0; i < patch.cols; ++i) {
+    double local_u;
+    const double top = patch.Row(ColumnV(g, Curve::kInnerUpper, patch.U(i), &local_u));
+    if (std::abs(local_u) > 0.5 * g.inner_half) continue;
+    const double bottom = patch.Row(ColumnV(g, Curve::kInnerLower, patch.U(i), nullptr));
+    const int last = std::min(patch.rows - 1, static_cast<int>(bottom));
+    for (int j = std::max(0, static_cast<int>(std::ceil(top))); j <= last; ++j) {
+      const cv::Vec3b p = patch.bgr.at<cv::Vec3b>(j, i);
+      sum += Luma(cv::Vec3d(p[0], p[1], p[2]));
+      ++count;
+    }
+  }
+  return count > 0 ? sum / count : 0.0;
 }
 
 class Energy {
@@ -174,6 +204,70 @@ class Energy {
   mutable std::vector<double> rows_a_, rows_b_, local_u_;
 };
 
+// The brightest row's mean brightness over the central columns between `top` and `reach`
+// px above it (patch v, up negative).
+double BrightestRowAbove(const Patch& patch, const Geometry& g, double top, double reach) {
+  double brightest = 0.0;
+  const int first = std::max(0, static_cast<int>(std::floor(patch.Row(top - reach))));
+  const int last = std::min(patch.rows - 1, static_cast<int>(std::ceil(patch.Row(top))));
+  const double centre = g.du / patch.step + patch.ci, span = 0.3 * g.half / patch.step;
+  const int from = std::max(0, static_cast<int>(std::floor(centre - span)));
+  const int to = std::min(patch.cols - 1, static_cast<int>(std::ceil(centre + span)));
+  if (to < from) return 0.0;
+  for (int j = first; j <= last; ++j) {
+    double sum = 0.0;
+    for (int i = from; i <= to; ++i) {
+      const cv::Vec3b p = patch.bgr.at<cv::Vec3b>(j, i);
+      sum += Luma(cv::Vec3d(p[0], p[1], p[2]));
+    }
+    brightest = std::max(brightest, sum / (to - from + 1));
+  }
+  return brightest;
+}
+
+// Teeth under the upper lip can score as skin, neither being red (GRID's swiz3n: teeth of
+// (62, 145, 196) under a dark upper lip and moustache), and the outer search then leaves
+// them and the upper lip out, the upper lip at its thinnest over the lower. So tops raised
+// up to `reach` are tried, the gap's top scanned under each, and the joint energy (the lip
+// score over the mouth, the interior score over the gap) decides. The raised fit is kept
+// only if its gap is brighter than the skin: the interior score's bright branch rewards
+// the skin above a really thin upper lip as well (on GRID's lbbc2a and sbia1a such gaps
+// were 16–35 grey levels darker than the skin, swiz3n's teeth 48–62 brighter).
+bool RaiseTopOverTeeth(Energy* energy, const Patch& patch, const LipColourModel& colours,
+                       double spacing, double reach, Params* x, int* evaluations_out) {
+  // Cheaply first: teeth brighter than the skin must show somewhere above the top.
+  const double brightest = BrightestRowAbove(patch, FromParams(*x), (*x)[kTopV], reach);
+  if (brightest <= colours.skin_luma() + kTeethOverSkin) return false;
+  auto inner_energy = [energy](const Params& p) { return energy->Inner(p); };
+  energy->FixOuter(*x);
+  double best = energy->Outer(*x) + energy->Inner(*x);
+  Params best_x = *x;
+  int evaluations = 2;
+  for (double top = (*x)[kTopV] - spacing; top >= (*x)[kTopV] - reach; top -= spacing) {
+    Params y = *x;
+    y[kTopV] = top;
+    const double outer = energy->Outer(y);
+    ++evaluations;
+    if (!std::isfinite(outer)) break;  // taller than any mouth
+    energy->FixOuter(y);
+    const Geometry g = FromParams(y);
+    auto set_upper = [lower = g.inner_lower](double u, Params* p) { SetGapEdges(u, lower, p); };
+    evaluations +=
+        Scan(inner_energy, set_upper, -g.inner_lower, g.upper - MinLip(g.upper, g.half), spacing, &y);
+    const double e = outer + energy->Inner(y);
+    if (e > best) {
+      best = e;
+      best_x = y;
+    }
+  }
+  *evaluations_out += evaluations;
+  const bool raised = best_x[kTopV] != (*x)[kTopV] &&
+                      MeanGapLuma(patch, FromParams(best_x)) > colours.skin_luma() + kTeethOverSkin;
+  if (raised) *x = best_x;
+  energy->FixOuter(*x);
+  return raised;
+}
+
 Bounds MakeBounds(const Params& x) {
   Bounds b;
   const double inf = std::numeric_limits<double>::infinity();
@@ -234,6 +328,7 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
   LipTemplate current = start;
   Patch patch;
   Params x{};
+  bool raised = false;  // the upper lip raised over teeth (see RaiseTopOverTeeth)
   for (int pass = 0; pass < options_.max_passes; ++pass) {
     patch = BuildPatch(bgr, colours, current);
     x = ToParams(current, patch);
@@ -272,20 +367,16 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
       x[kInnerHalf] = std::clamp(x[kInnerHalf], 0.3 * g.half, g.half);
       g = FromParams(x);
       // Inner lower, then inner upper height, the other held (h_u + h_l = opening).
-      auto set_lower = [upper = g.inner_upper](double h, Params* p) {
-        (*p)[kOpening] = std::max(0.0, upper + h);
-        (*p)[kInnerMid] = 0.5 * (h - upper);
-      };
+      auto set_lower = [upper = g.inner_upper](double h, Params* p) { SetGapEdges(upper, h, p); };
       result.energy_evaluations +=
           Scan(inner_energy, set_lower, -g.inner_upper, g.lower - MinLip(g.lower, g.half), spacing, &x);
       const Geometry h = FromParams(x);
-      auto set_upper = [lower = h.inner_lower](double u, Params* p) {
-        (*p)[kOpening] = std::max(0.0, u + lower);
-        (*p)[kInnerMid] = 0.5 * (lower - u);
-      };
+      auto set_upper = [lower = h.inner_lower](double u, Params* p) { SetGapEdges(u, lower, p); };
       result.energy_evaluations +=
           Scan(inner_energy, set_upper, -h.inner_lower, h.upper - MinLip(h.upper, h.half), spacing, &x);
     }
+    raised = FromParams(x).upper < kThinUpperShare * FromParams(x).lower &&
+             RaiseTopOverTeeth(&energy, patch, colours, spacing, 2.0 * reach, &x, &result.energy_evaluations);
     result.energy_evaluations +=
         CoordinateSearch(inner_energy, MakeBounds(x), inner, first, least, 160, &x);
     current = ToTemplate(x, patch);
@@ -328,7 +419,8 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     }
   }
   Geometry g = FromParams(x);
-  const double upper_shift = RefineCentre(patch, g, Curve::kUpper, options_) * patch.step;
+  // Not over teeth: that upper lip scores as skin, and the lip score would pull it in.
+  const double upper_shift = raised ? 0.0 : RefineCentre(patch, g, Curve::kUpper, options_) * patch.step;
   const double lower_shift = RefineCentre(patch, g, Curve::kLower, options_) * patch.step;
   current.outer_upper_px = std::max(kMinHeightPx, g.upper - upper_shift * g.cos_a);
   current.outer_lower_px = std::max(kMinHeightPx, g.lower + lower_shift * g.cos_a);

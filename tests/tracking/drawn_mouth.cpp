@@ -153,7 +153,7 @@ cv::Mat DrawMouthFrame(const DrawnMouth& m, const DrawOptions& options, cv::Size
         const double iy = origin.y + (y + 0.5) / kSuper - 0.5 - m.centre_y_px;
         const double v = -ix * s_angle + iy * c_angle;
         const double shade = v < 0 ? 0.94 + 0.08 * v / top : 0.96 + 0.06 * v / bottom;
-        colour = options.lip * shade;
+        colour = (v < 0 && options.upper_lip ? *options.upper_lip : options.lip) * shade;
         if (seam.at<uint8_t>(y, x) != 0) colour *= 0.7;
       }
       if (interior.at<uint8_t>(y, x) != 0) colour = teeth.at<uint8_t>(y, x) != 0 ? options.teeth : options.interior;

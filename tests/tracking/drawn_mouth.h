@@ -7,6 +7,7 @@
 // the corners and the midpoints, so width, opening, upper and lower are known exactly.
 // Shared by tests/tracking and bench/tracking.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct DrawnMouth {
 struct DrawOptions {
   DrawStyle style = DrawStyle::kSplines;
   cv::Vec3d skin{120, 150, 200}, lip{95, 85, 175}, interior{40, 32, 55}, teeth{205, 215, 222};
+  std::optional<cv::Vec3d> upper_lip;  // the upper lip's own colour (else `lip`)
   bool teeth_visible = true;
   double blur_sigma_px = 0.7;
   double noise_sigma = 3.0;  // grey levels, per channel

@@ -93,6 +93,25 @@ TEST(TemplateFitter, ClosedLipsWithADarkSeamFitZeroOpening) {
   EXPECT_EQ(fit.measures.opening_px, 0.0);
 }
 
+// Teeth under a dark upper lip that is hardly redder than the skin (GRID's swiz3n, whose
+// colours these are): neither teeth nor that lip score as lip, and the outer search left
+// both out, the upper lip at its thinnest and the mouth read closed.
+TEST(TemplateFitter, TeethUnderADarkUpperLipAreInsideTheMouth) {
+  DrawnMouth m = Mouth(40, 6.0);
+  m.angle_rad = 0.0;
+  DrawOptions options;
+  options.skin = {45, 98, 129};
+  options.upper_lip = cv::Vec3d{27, 73, 112};
+  options.lip = {42, 82, 159};
+  options.interior = options.teeth = {62, 145, 196};
+  options.noise_sigma = 2.0;
+  cv::RNG rng(7);
+  const cv::Mat frame = DrawMouthFrame(m, options, cv::Size(96, 72), &rng);
+  const FitResult fit = FitFromScratch(frame, m);
+  EXPECT_NEAR(fit.measures.opening_px, m.opening_px, 1.0);
+  EXPECT_NEAR(fit.measures.upper_px, m.upper_px, 1.0);
+}
+
 TEST(TemplateFitter, SkinWithoutLipsGivesLowConfidence) {
   const DrawnMouth m = Mouth(80, 10.0);
   DrawOptions options;
