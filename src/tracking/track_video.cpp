@@ -171,33 +171,35 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   const bool hold = options.hold_bytes > 0 && !source->live();
   std::deque<std::pair<media::VideoFrame, MouthObservation>> held;
   size_t held_bytes = 0;
+  auto emit_held = [&] {
+    for (const auto& [held_frame, held_seen] : held) emit(held_frame, held_seen);
+    held.clear();
+    held_bytes = 0;
+  };
+  // One frame through `with` (the tracker, or its backward copy), timed as work.
+  auto track = [&](LipTracker& with, media::VideoFrame& from) {
+    const auto start = std::chrono::steady_clock::now();
+    const MouthObservation seen = with.Track(cv::Mat(from.height, from.width, CV_8UC3, from.pixels.data()));
+    const double ms = MillisecondsSince(start);
+    work_ms += ms;
+    result.max_work_ms = std::max(result.max_work_ms, ms);
+    return seen;
+  };
   media::VideoFrame frame;
   while (source->Next(&frame)) {
-    const auto work_start = std::chrono::steady_clock::now();
-    const cv::Mat image(frame.height, frame.width, CV_8UC3, frame.pixels.data());
-    const MouthObservation seen = tracker.Track(image);
-    const double frame_work_ms = MillisecondsSince(work_start);
-    work_ms += frame_work_ms;
-    result.max_work_ms = std::max(result.max_work_ms, frame_work_ms);
+    const MouthObservation seen = track(tracker, frame);
     if (seen.ok && !held.empty()) {
       // Backwards from here, on a copy of the tracker as this frame left it, until its
       // first poor fit (the forward tracker counts several before it calls the mouth
       // lost); the frames before that stay lost.
       LipTracker backward = tracker;
       for (auto it = held.rbegin(); it != held.rend(); ++it) {
-        const auto step_start = std::chrono::steady_clock::now();
-        const MouthObservation back =
-            backward.Track(cv::Mat(it->first.height, it->first.width, CV_8UC3, it->first.pixels.data()));
-        const double step_ms = MillisecondsSince(step_start);
-        work_ms += step_ms;
-        result.max_work_ms = std::max(result.max_work_ms, step_ms);
+        const MouthObservation back = track(backward, it->first);
         if (!back.ok || back.confidence < tracker_options.lost_confidence) break;
         it->second = back;
         ++result.backward_frames;
       }
-      for (const auto& [held_frame, held_seen] : held) emit(held_frame, held_seen);
-      held.clear();
-      held_bytes = 0;
+      emit_held();
     }
     if (seen.ok || !hold) {
       emit(frame, seen);
@@ -215,7 +217,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
       options.progress({result.frames, frame.pts_ms, result.lost_frames});
     }
   }
-  for (const auto& [held_frame, held_seen] : held) emit(held_frame, held_seen);
+  emit_held();
   result.source = source->report();
   if (result.frames == 0) {
     throw std::runtime_error("'" + source->name() + "': no video frame could be decoded");
