@@ -233,13 +233,14 @@ double BrightestRowAbove(const Patch& patch, const Geometry& g, double top, doub
 // only if its gap is brighter than the skin: the interior score's bright branch rewards
 // the skin above a really thin upper lip as well (on GRID's lbbc2a and sbia1a such gaps
 // were 16–35 grey levels darker than the skin, swiz3n's teeth 48–62 brighter).
+// `energy` must hold x's outer contour fixed (as Fit's outer search leaves it); so it does
+// again on return.
 bool RaiseTopOverTeeth(Energy* energy, const Patch& patch, const LipColourModel& colours,
                        double spacing, double reach, Params* x, int* evaluations_out) {
   // Cheaply first: teeth brighter than the skin must show somewhere above the top.
   const double brightest = BrightestRowAbove(patch, FromParams(*x), (*x)[kTopV], reach);
   if (brightest <= colours.skin_luma() + kTeethOverSkin) return false;
   auto inner_energy = [energy](const Params& p) { return energy->Inner(p); };
-  energy->FixOuter(*x);
   double best = energy->Outer(*x) + energy->Inner(*x);
   Params best_x = *x;
   int evaluations = 2;
@@ -375,7 +376,8 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
       result.energy_evaluations +=
           Scan(inner_energy, set_upper, -h.inner_lower, h.upper - MinLip(h.upper, h.half), spacing, &x);
     }
-    raised = FromParams(x).upper < kThinUpperShare * FromParams(x).lower &&
+    const Geometry searched = FromParams(x);
+    raised = searched.upper < kThinUpperShare * searched.lower &&
              RaiseTopOverTeeth(&energy, patch, colours, spacing, 2.0 * reach, &x, &result.energy_evaluations);
     result.energy_evaluations +=
         CoordinateSearch(inner_energy, MakeBounds(x), inner, first, least, 160, &x);
