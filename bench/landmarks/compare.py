@@ -30,7 +30,9 @@ so w_r is small even when both are good); r, mad (mean |dvm - lm|), bias (mean d
 upper and lower get r and bias only; lag = frame shift that raises
 the opening r by > 0.01 (0 = both number frames alike). Reading them: the landmark net is not
 truth either; it reads about 2-4 px of opening on closed GRID lips and can put the upper lip
-on a moustache. Judge a disagreement by eye with draw.py.
+on a moustache. Against a known truth (calibrate.py: rendered mouths on a face photograph) it
+reads 40-60 px mouths ~2.5 px narrower and ~2.5 px more open than they are. Judge a
+disagreement by eye with draw.py.
 """
 
 import argparse
