@@ -16,6 +16,9 @@ constexpr double kFold = -1.25;
 constexpr double kBrightnessRemoved = 0.0;
 // Interior luminance needs this many grey levels of contrast to the lip to count.
 constexpr double kMinLumaContrast = 12.0;
+// Pixels darker than this share of the way from the dark level up to the lip's start to
+// count as lip, whatever the discriminant says (see the header).
+constexpr double kDarkLipShare = 0.3;
 
 void MeanAndCovariance(const cv::Mat& rows, cv::Vec3d* mean, cv::Matx33d* covariance) {
   *mean = cv::Vec3d(0, 0, 0);
@@ -162,11 +165,16 @@ void LipColourModel::Update() {
   offset_ = -0.5 * (lip_projection + skin_projection) / half;
   const double spread = std::sqrt(std::max(1e-12, axis.dot((lip_cov_ + skin_cov_) * axis) * 0.5));
   separation_ = 2.0 * half / spread;
+  const double from = dark_luma_ + kDarkLipShare * (lip_luma_ - dark_luma_);
+  const double ramp = std::max(1.0, from - dark_luma_);
+  dark_gain_ = -2.0 / ramp;
+  dark_offset_ = -1.0 + 2.0 * from / ramp;
 }
 
 double LipColourModel::LipScore(const cv::Vec3d& bgr) const {
   const double s = axis_.dot(bgr) + offset_;
-  return std::clamp(s >= kFold ? s : 2.0 * kFold - s, -kScoreClip, kScoreClip);
+  const double folded = std::clamp(s >= kFold ? s : 2.0 * kFold - s, -kScoreClip, kScoreClip);
+  return interior_seen_ ? std::max(folded, std::min(1.0, dark_gain_ * Luma(bgr) + dark_offset_)) : folded;
 }
 
 double LipColourModel::InteriorScore(const cv::Vec3d& bgr, Side side) const {
@@ -201,6 +209,8 @@ void LipColourModel::Score(const cv::Mat& bgr, cv::Mat* lip_score, cv::Mat* inte
                           branch(side_redness_[1], interior_redness_)};
   const float clip = static_cast<float>(kScoreClip);
   const float fold = static_cast<float>(kFold);
+  const float dark_gain = static_cast<float>(dark_gain_), dark_offset = static_cast<float>(dark_offset_);
+  const bool dark_floor = interior_seen_;
   for (int r = 0; r < bgr.rows; ++r) {
     const uint8_t* p = bgr.ptr<uint8_t>(r);
     float* s = lip_score->ptr<float>(r);
@@ -208,8 +218,9 @@ void LipColourModel::Score(const cv::Mat& bgr, cv::Mat* lip_score, cv::Mat* inte
     for (int c = 0; c < bgr.cols; ++c, p += 3) {
       const float blue = p[0], green = p[1], red = p[2];
       const float lip = a0 * blue + a1 * green + a2 * red + b;
-      s[c] = std::clamp(lip >= fold ? lip : 2.0f * fold - lip, -clip, clip);
       const float y = 0.114f * blue + 0.587f * green + 0.299f * red;
+      s[c] = std::clamp(lip >= fold ? lip : 2.0f * fold - lip, -clip, clip);
+      if (dark_floor) s[c] = std::max(s[c], std::min(1.0f, dark_gain * y + dark_offset));
       for (int k = 0; k < 2; ++k) {
         // Lip-coloured pixels are never teeth, however bright or pale: the bright and
         // grey scores are capped at 1 − s, which keeps the lip/interior crossing. The

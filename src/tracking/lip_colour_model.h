@@ -7,7 +7,13 @@
 // half lip and half skin (anti-aliasing, blur, chroma subsampling) scores 0, so the
 // template's boundaries land on the sub-pixel edge instead of being pulled to one side.
 // Beyond the skin (scores below −1.25: teeth, a dark interior) the score folds back up,
-// so such pixels count as mouth, not as more skin than skin.
+// so such pixels count as mouth, not as more skin than skin. And once an open mouth has
+// shown the interior's dark level, pixels far darker than the lips count as lip too,
+// rising to +1 at that level from 0.3 of the way up to the lip's: being affine, the
+// discriminant scores black by its offset alone, which may be anywhere (a cavity's
+// (23, 17, 61) scored −0.45 to −1.1 on the photo render's 40 px "a", so its outer contour
+// stopped at the teeth and 15 px open read as 3–4). Before, the dark level is a guess, and
+// so would this be: a start on a wide-open mouth then took the cavity for lips.
 // Interior vs lip: the largest of three affine scores, each −1 at the lip and +1 at an
 // interior level: darker than the lip (the mouth cavity), brighter (teeth), and less red
 // (R − G; where teeth meet the dark the mixture has the lip's brightness but not its
@@ -74,6 +80,8 @@ class LipColourModel {
   // s(c) = axis_·c + offset_
   cv::Vec3d axis_;
   double offset_ = 0.0;
+  // The dark floor of s: min(1, dark_gain_·Y + dark_offset_).
+  double dark_gain_ = 0.0, dark_offset_ = 0.0;
   double separation_ = 0.0;
 };
 

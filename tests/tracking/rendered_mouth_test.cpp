@@ -2,7 +2,8 @@
 // stretched lower lip is measured, a thin gap showing teeth reads open, a narrow gap's
 // edges are not read into the lips (nor a rounded mouth's), the corner line splits the
 // lips where they meet, a resting mouth reads the same width either side of a syllable,
-// and frames where the face or mouth is not found are tracked backwards from where it is.
+// a fast-opening 40 px mouth takes in its dark cavity, and frames where the face or mouth is
+// not found are tracked backwards from where it is.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -347,6 +348,63 @@ TEST_F(RenderedPhotoFace, RestingWidthIsTheSameBeforeAndAfterASyllable) {
     change_sum += change;
   }
   EXPECT_LT(change_sum / std::size(vowels), 0.65);
+}
+
+// A 40 px mouth on the photo face (GRID's size) opening fast from rest to "a": its dark
+// cavity's colour scored as skin, so the outer contour stopped at the teeth and frames of
+// 14–17 px open read 3–4 (bench/landmarks/calibrate.py's still case, frames 8–10).
+TEST_F(RenderedPhotoFace, FastOpeningFortyPixelMouthTakesInItsCavity) {
+  render::SceneOptions scene;
+  scene.face_path = render::kSampleFacePhoto;
+  scene.mouth_width_px = 40.0;
+  scene.width_px = 360;
+  scene.height_px = 288;
+  scene.blur_sigma_px = 0.6;
+  scene.noise_sigma = 2.0;
+  render::FaceScene face(scene);
+  media::VideoFrame frame;
+  std::vector<cv::Mat> frames;
+  std::vector<render::FrameTruth> truths;
+  // dvm render's "ba1" from its built-in model, as calibrate.py renders it (MW0 units).
+  const render::MouthParametersMw shapes[] = {
+      {1.000, 0.000, 0.120, 0.140},
+      {1.000, 0.000, 0.120, 0.140},
+      {1.000, 0.000, 0.120, 0.140},
+      {1.000, 0.001, 0.120, 0.140},
+      {0.999, 0.004, 0.121, 0.143},
+      {0.992, 0.007, 0.122, 0.150},
+      {0.981, 0.004, 0.123, 0.152},
+      {0.972, 0.180, 0.144, 0.252},
+      {0.957, 0.378, 0.170, 0.375},
+      {0.953, 0.421, 0.176, 0.402},
+      {0.961, 0.347, 0.166, 0.356},
+      {0.982, 0.165, 0.142, 0.243},
+      {0.996, 0.040, 0.125, 0.165},
+      {0.999, 0.007, 0.121, 0.144},
+      {1.000, 0.001, 0.120, 0.141},
+      {1.000, 0.000, 0.120, 0.140},
+  };
+  for (size_t k = 0; k < std::size(shapes); ++k) {
+    truths.push_back(face.Render(40.0 * k, shapes[k], &frame));
+    frames.push_back(Image(frame).clone());
+  }
+  testing::ScratchDir dir;
+  TrackVideoOptions options;
+  options.input = (dir.path() / "a.mp4").string();
+  testing::WriteVideo(options.input, frames, 23);
+  const TrackVideoResult result = TrackVideo(options);
+  ASSERT_EQ(result.track.frames.size(), truths.size());
+  int wide_open = 0;
+  for (size_t k = 0; k < truths.size(); ++k) {
+    const io::TrackFrame& row = result.track.frames[k];
+    ASSERT_TRUE(row.ok) << "frame " << k;
+    if (truths[k].shape_px.opening_px < 10.0) continue;
+    ++wide_open;
+    // Before: 3.1–5.0 px open, 27.6–31.3 px wide; now within 0.3 and 1.7 px.
+    EXPECT_NEAR(row.values[1], truths[k].shape_px.opening_px, 1.0) << "frame " << k;
+    EXPECT_NEAR(row.values[0], truths[k].shape_px.width_px, 2.5) << "frame " << k;
+  }
+  EXPECT_EQ(wide_open, 3);
 }
 
 // The photo face speaking "a a a", 40 frames, with `hide` deciding which frames have their
