@@ -202,7 +202,12 @@ void RenderedAccuracy(const fs::path& dir, int frames, int seeds) {
   std::vector<RenderCase> cases = {
       {40, false, false, 2, 0.6}, {100, false, false, 2, 0.6}, {100, false, true, 6, 1.0}, {160, false, true, 6, 1.2},
   };
-  if (photo) cases.push_back({60, true, true, 2, 0.6});
+  if (photo) {
+    // GRID's size on the photo face, still and moving, then the sample corpus' framing.
+    cases.push_back({40, true, false, 2, 0.6});
+    cases.push_back({40, true, true, 2, 0.6});
+    cases.push_back({60, true, true, 2, 0.6});
+  }
   if (const char* only = std::getenv("DVM_BENCH_RENDER_MW0")) {
     std::vector<RenderCase> kept;
     for (const RenderCase& c : cases) if (c.mw0_px == std::atof(only)) kept.push_back(c);
