@@ -16,14 +16,14 @@ package for the photograph):
     python3 bench/landmarks/calibrate.py                 # 4 cases, ~700 frames, ~5 min on one core
     python3 bench/landmarks/calibrate.py --work /tmp/lmc --cases 40:360x288:still:1
 Options: --work DIR (default /tmp/dvm-landmarks-calibrate; videos, truths and CSVs are kept
-there, and a landmark CSV newer than its video and landmarks.js is reused), --cases
+there: a video newer than dvm, and a landmark CSV newer than its video and landmarks.js,
+are reused), --cases
 MW0:WxH:still|motion:SEED,... , --photo PATH. The tracker is found as compare.py finds it;
 dvm (for `dvm render`) is $DVM, else the dvm beside the tracker, else this checkout's.
 """
 
 import argparse
 import os
-import shutil
 import subprocess
 import sys
 
@@ -51,13 +51,12 @@ COLS = (("w_r", "width_r", 3), ("w_mad", "width_mad", 2), ("w_bias", "width_bias
 
 
 def find_dvm(tracker):
-    cands = [os.environ.get("DVM"), os.path.join(os.path.dirname(tracker), "dvm"),
-             os.path.join(compare.REPO, "build", "release", "bin", "dvm"),
-             os.path.join(compare.REPO, "build", "bin", "dvm")]
-    for c in cands:
-        if c and os.path.isfile(c) and os.access(c, os.X_OK):
-            return c
-    fail("no dvm found: set DVM to a dvm binary")
+    dvm = compare.first_executable([os.environ.get("DVM"), os.path.join(os.path.dirname(tracker), "dvm"),
+                                    os.path.join(compare.REPO, "build", "release", "bin", "dvm"),
+                                    os.path.join(compare.REPO, "build", "bin", "dvm")])
+    if not dvm:
+        fail("no dvm found: set DVM to a dvm binary")
+    return dvm
 
 
 def parse_cases(text):
@@ -101,11 +100,7 @@ def main():
     ap.add_argument("--photo", default=PHOTO)
     a = ap.parse_args()
 
-    for tool in ("ffmpeg", "ffprobe", "node"):
-        if not shutil.which(tool):
-            fail(f"{tool} not found on PATH")
-    if not os.path.isdir(os.path.join(compare.HERE, "node_modules", "@vladmandic", "face-api")):
-        fail(f"landmark detector not installed: run 'npm ci' in {compare.HERE}")
+    compare.require_detector()
     if not os.path.isfile(a.photo):
         fail(f"{a.photo}: no face photograph (Debian package facedetect)")
     cases = parse_cases(a.cases)
@@ -116,17 +111,23 @@ def main():
     print(f"detector: @vladmandic/face-api SSD MobileNet v1 + 68-point landmarks (tfjs wasm)")
     print(f"work dir: {a.work}   diff = first - second, px; r = Pearson over frames both ok\n")
 
-    js_mtime = os.path.getmtime(os.path.join(compare.HERE, "landmarks.js"))
     results = []
     for case in cases:
-        base = os.path.join(a.work, case["name"])
+        name = case["name"]
+        if os.path.abspath(a.photo) != PHOTO:  # another photograph's videos are its own
+            name += "-" + os.path.splitext(os.path.basename(a.photo))[0]
+        base = os.path.join(a.work, name)
         video, truth = base + ".mp4", base + ".truth.csv"
         tcsv, lcsv = base + ".track.csv", base + ".landmarks.csv"
-        render(dvm, a.photo, case, video, truth)
+        # Renders are reproducible from their seeds: redone only for a newer dvm, so that the
+        # landmark CSV of an unchanged video is reused.
+        if not (os.path.isfile(video) and os.path.isfile(truth) and
+                os.path.getmtime(video) >= os.path.getmtime(dvm)):
+            render(dvm, a.photo, case, video, truth)
         t = subprocess.run([tracker, video, "-o", tcsv], capture_output=True, text=True)
         if t.returncode != 0:
             fail(f"{video}: dvm-track failed: {t.stderr.strip()}")
-        if not os.path.isfile(lcsv) or os.path.getmtime(lcsv) < max(js_mtime, os.path.getmtime(video)):
+        if not compare.landmarks_current(lcsv, video):
             compare.run_landmarks(video, lcsv)
         cols = list(compare.PARAMS)
         series = {"track": compare.read_csv(tcsv, cols), "landmarks": compare.read_csv(lcsv, cols),

@@ -52,14 +52,37 @@ def fail(msg):
     sys.exit(1)
 
 
-def find_tracker():
-    cands = [os.environ.get("DVM_TRACK"), "/tmp/dvm-track-snapshot",
-             os.path.join(REPO, "build", "release", "bin", "dvm-track"),
-             os.path.join(REPO, "build", "bin", "dvm-track")]
+def first_executable(cands):
+    """The first of `cands` (None entries skipped) that is an executable file, else None."""
     for c in cands:
         if c and os.path.isfile(c) and os.access(c, os.X_OK):
             return c
-    fail("no dvm-track found: set DVM_TRACK to a dvm-track binary")
+    return None
+
+
+def find_tracker():
+    tracker = first_executable([os.environ.get("DVM_TRACK"), "/tmp/dvm-track-snapshot",
+                                os.path.join(REPO, "build", "release", "bin", "dvm-track"),
+                                os.path.join(REPO, "build", "bin", "dvm-track")])
+    if not tracker:
+        fail("no dvm-track found: set DVM_TRACK to a dvm-track binary")
+    return tracker
+
+
+def require_detector():
+    """ffmpeg, ffprobe and node on PATH, and the landmark net installed (npm ci)."""
+    for tool in ("ffmpeg", "ffprobe", "node"):
+        if not shutil.which(tool):
+            fail(f"{tool} not found on PATH")
+    if not os.path.isdir(os.path.join(HERE, "node_modules", "@vladmandic", "face-api")):
+        fail(f"landmark detector not installed: run 'npm ci' in {HERE}")
+
+
+def landmarks_current(lcsv, clip):
+    """Whether the landmark CSV exists and is newer than its clip and landmarks.js."""
+    return (os.path.isfile(lcsv) and
+            os.path.getmtime(lcsv) >= os.path.getmtime(os.path.join(HERE, "landmarks.js")) and
+            os.path.getmtime(lcsv) >= os.path.getmtime(clip))
 
 
 def find_media(arg):
@@ -221,11 +244,7 @@ def main():
                     help="also write WORK/NAME.overlay.mp4 (dvm-track --overlay), for draw.py")
     a = ap.parse_args()
 
-    for tool in ("ffmpeg", "ffprobe", "node"):
-        if not shutil.which(tool):
-            fail(f"{tool} not found on PATH")
-    if not os.path.isdir(os.path.join(HERE, "node_modules", "@vladmandic", "face-api")):
-        fail(f"landmark detector not installed: run 'npm ci' in {HERE}")
+    require_detector()
     tracker = find_tracker()
     clips = a.clips
     if not clips:
@@ -245,7 +264,6 @@ def main():
     print(f"work dir: {a.work}   diff = dvm - landmarks, px; r = Pearson over frames both ok\n")
 
     results = []
-    js_mtime = os.path.getmtime(os.path.join(HERE, "landmarks.js"))
     for clip in clips:
         name = os.path.splitext(os.path.basename(clip))[0]
         tcsv = os.path.join(a.work, name + ".track.csv")
@@ -256,8 +274,7 @@ def main():
         t = subprocess.run(cmd, capture_output=True, text=True)
         if t.returncode != 0:
             fail(f"{clip}: dvm-track failed: {t.stderr.strip()}")
-        if (a.fresh or not os.path.isfile(lcsv) or os.path.getmtime(lcsv) < js_mtime
-                or os.path.getmtime(lcsv) < os.path.getmtime(clip)):
+        if a.fresh or not landmarks_current(lcsv, clip):
             run_landmarks(clip, lcsv)
         cols = list(PARAMS)
         s = stats(read_csv(tcsv, cols), read_csv(lcsv, cols))
