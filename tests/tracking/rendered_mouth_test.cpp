@@ -354,13 +354,10 @@ TEST_F(RenderedPhotoFace, RestingWidthIsTheSameBeforeAndAfterASyllable) {
 // cavity's colour scored as skin, so the outer contour stopped at the teeth and frames of
 // 14–17 px open read 3–4 (bench/landmarks/calibrate.py's still case, frames 8–10).
 TEST_F(RenderedPhotoFace, FastOpeningFortyPixelMouthTakesInItsCavity) {
-  render::SceneOptions scene;
-  scene.face_path = render::kSampleFacePhoto;
+  render::SceneOptions scene = PhotoScene(0.6);
   scene.mouth_width_px = 40.0;
   scene.width_px = 360;
   scene.height_px = 288;
-  scene.blur_sigma_px = 0.6;
-  scene.noise_sigma = 2.0;
   render::FaceScene face(scene);
   media::VideoFrame frame;
   std::vector<cv::Mat> frames;
