@@ -112,9 +112,23 @@ cv::Mat DrawMouthFrame(const DrawnMouth& m, const DrawOptions& options, cv::Size
     }
   }
   const Contours c = Build(m, options.style);
-  const double reach = 0.5 * m.width_px + 4.0 + std::max(m.upper_px, m.lower_px);
-  const cv::Rect box = cv::Rect(static_cast<int>(m.centre_x_px - reach), static_cast<int>(m.centre_y_px - reach),
-                                static_cast<int>(2 * reach) + 2, static_cast<int>(2 * reach) + 2) &
+  // The canvas covers the outer contours with 4 px to spare (the pixels beyond keep the
+  // skin): its cost is the box's area times kSuper² (a square box around a 240 px mouth
+  // took 0.4 s a frame).
+  double left = m.centre_x_px, right = left, top_y = m.centre_y_px, bottom_y = top_y;
+  const double c_tilt = std::cos(m.angle_rad), s_tilt = std::sin(m.angle_rad);
+  for (const Curve* curve : {&c.upper, &c.lower}) {
+    for (const cv::Point2d& p : *curve) {
+      const double x = m.centre_x_px + p.x * c_tilt - p.y * s_tilt, y = m.centre_y_px + p.x * s_tilt + p.y * c_tilt;
+      left = std::min(left, x);
+      right = std::max(right, x);
+      top_y = std::min(top_y, y);
+      bottom_y = std::max(bottom_y, y);
+    }
+  }
+  const cv::Rect box = cv::Rect(static_cast<int>(std::floor(left - 4.0)), static_cast<int>(std::floor(top_y - 4.0)),
+                                static_cast<int>(std::ceil(right - left)) + 10,
+                                static_cast<int>(std::ceil(bottom_y - top_y)) + 10) &
                        cv::Rect(0, 0, size.width, size.height);
   const cv::Point2d origin(box.x, box.y);
   const cv::Size canvas_size(box.width * kSuper, box.height * kSuper);
