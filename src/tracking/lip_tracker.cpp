@@ -17,6 +17,21 @@ constexpr int kStartRounds = 3;
 // through less red lip pixels (MouthFinder::FindMouth's `grow`) is tried too, and the
 // more confident start kept.
 constexpr double kSureStartConfidence = 0.5;
+// Mouths up to the first width have their tips' reach averaged over the frames
+// (TrackerOptions::tip_reach_adaptation); from there to the second the share of each
+// frame's own rises to 1. What blur hides of a tip is the same number of px at any size,
+// what the lips' shape does to it grows with the mouth: at 240 and 300 px the averaged
+// reach lagged 3–8 px behind a spread "i" after a rounded "u" (300 px renders: width MAE
+// 1.8 px averaged, 0.97 frame by frame), while at 40–100 px frame by frame read 0.1–0.15 px
+// worse.
+constexpr double kReachAveragedWidthPx = 130.0;
+constexpr double kReachPerFrameWidthPx = 200.0;
+
+double ReachAdaptation(double adaptation, double half_width_px) {
+  const double share = std::clamp((2.0 * half_width_px - kReachAveragedWidthPx) /
+                                      (kReachPerFrameWidthPx - kReachAveragedWidthPx), 0.0, 1.0);
+  return adaptation + (1.0 - adaptation) * share;
+}
 
 }  // namespace
 
@@ -124,7 +139,8 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
     return last_observation_;
   }
   FitHints hints = hints_;
-  if (options_.tip_reach_adaptation >= 1.0) hints.tip_reach_px.reset();
+  const double reach_adaptation = ReachAdaptation(options_.tip_reach_adaptation, hints_.rest_half_width_px);
+  if (reach_adaptation >= 1.0) hints.tip_reach_px.reset();
   const FitResult fit = fitter_.Fit(bgr, colours_, last_, &last_, hints);
   const double scale = fit.lips.half_width_px / reference_half_width_px_;
   const bool plausible = scale > 0.5 && scale < 2.0 && std::isfinite(fit.lips.centre_x_px);
@@ -146,7 +162,7 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
     hints_.rest_half_width_px = std::max(hints_.rest_half_width_px, fit.next.half_width_px);
     if (fit.tip_reach_px) {
       // A running mean over the first frames, then an exponential one.
-      const double rate = std::max(options_.tip_reach_adaptation, 1.0 / (reach_frames_ + 1));
+      const double rate = std::max(reach_adaptation, 1.0 / (reach_frames_ + 1));
       if (!hints_.tip_reach_px) hints_.tip_reach_px = fit.tip_reach_px;
       for (int side = 0; side < 2; ++side) {
         (*hints_.tip_reach_px)[side] += rate * ((*fit.tip_reach_px)[side] - (*hints_.tip_reach_px)[side]);

@@ -31,7 +31,8 @@ struct TrackerOptions {
   // lip corner's shape hide beyond the lip colour belongs to the camera and the face;
   // measured frame by frame it follows the template's own state (on the photo corpus a
   // resting mouth read up to 1.9 px wider after an "a" than before it, 1.5 px narrower
-  // after a "u").
+  // after a "u"). Past mouths 130 px wide the share of each frame's own rises, to 1 from
+  // 200 px, as the lips' shape there outweighs the blur (see lip_tracker.cpp).
   double tip_reach_adaptation = 0.05;
   double adapt_confidence = 0.6;    // only frames at least this confident teach colours
   double start_confidence = 0.2;    // a first fit needs this to start tracking

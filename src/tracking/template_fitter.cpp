@@ -26,6 +26,12 @@ constexpr double kMaxLowerShare = 1.6;
 constexpr double kThinUpperShare = 0.35;
 constexpr double kTeethOverSkin = 15.0;
 
+// Searched on patch pixels at least this many px apart (mouths from 180 px), the outer
+// contours are searched again at the frame's resolution (see Fit). Below, the first search
+// is already about as fine, and a second one only moved the 160 px drawn mouths' corners
+// by its noise (width MAE 0.85 → 0.99 px on one seed).
+constexpr double kResearchedOuterStep = 1.5;
+
 // A gap at least this tall has edges whose colour can be read on both sides of each...
 constexpr double kClearGapPx = 5.0;
 // ...but below this share of the width (the unrounded mouth's: see Fit) its edges come
@@ -269,6 +275,31 @@ bool RaiseTopOverTeeth(Energy* energy, const Patch& patch, const LipColourModel&
   return raised;
 }
 
+// The outer contours' and the gap's search coordinates.
+const std::vector<int> kOuterParams = {kTopV, kBottomV, kLeftU, kRightU, kLeftV, kRightV,
+                                       kUpperQ, kLowerQ, kBow, kBlunt, kSkew};
+const std::vector<int> kInnerParams = {kOpening, kInnerMid, kInnerHalf, kInnerQ};
+
+// The gap's edges scanned between the outer contours `energy` holds (FixOuter): brought
+// inside them first, then the inner lower and the inner upper height in turn, the other
+// held (h_u + h_l = opening).
+int ScanInner(const Energy& energy, double spacing, Params* x) {
+  auto inner_energy = [&energy](const Params& p) { return energy.Inner(p); };
+  Geometry g = FromParams(*x);
+  const double inner_upper = std::min(g.inner_upper, g.upper - MinLip(g.upper, g.half) - 0.01);
+  const double inner_lower = std::min(g.inner_lower, g.lower - MinLip(g.lower, g.half) - 0.01);
+  (*x)[kOpening] = std::max(0.0, inner_upper + inner_lower);
+  (*x)[kInnerMid] = 0.5 * (inner_lower - inner_upper);
+  (*x)[kInnerHalf] = std::clamp((*x)[kInnerHalf], 0.3 * g.half, g.half);
+  g = FromParams(*x);
+  auto set_lower = [upper = g.inner_upper](double h, Params* p) { SetGapEdges(upper, h, p); };
+  int evaluations = Scan(inner_energy, set_lower, -g.inner_upper, g.lower - MinLip(g.lower, g.half), spacing, x);
+  const Geometry h = FromParams(*x);
+  auto set_upper = [lower = h.inner_lower](double u, Params* p) { SetGapEdges(u, lower, p); };
+  evaluations += Scan(inner_energy, set_upper, -h.inner_lower, h.upper - MinLip(h.upper, h.half), spacing, x);
+  return evaluations;
+}
+
 Bounds MakeBounds(const Params& x) {
   Bounds b;
   const double inf = std::numeric_limits<double>::infinity();
@@ -338,9 +369,6 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     Energy energy(patch, options_, previous != nullptr ? &prior : nullptr, current.half_width_px);
     const Params first = Steps(current.half_width_px, 1.0);
     const Params least = Steps(current.half_width_px, 0.06);
-    const std::vector<int> outer = {kTopV, kBottomV, kLeftU, kRightU, kLeftV, kRightV,
-                                    kUpperQ, kLowerQ, kBow, kBlunt, kSkew};
-    const std::vector<int> inner = {kOpening, kInnerMid, kInnerHalf, kInnerQ};
     auto outer_energy = [&energy](const Params& p) { return energy.Outer(p); };
     auto inner_energy = [&energy](const Params& p) { return energy.Inner(p); };
     const double hw = current.half_width_px;
@@ -356,31 +384,14 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
           std::min(g.dv - kMinHeightPx, x[kTopV] + reach), spacing, &x);
     }
     result.energy_evaluations +=
-        CoordinateSearch(outer_energy, MakeBounds(x), outer, first, least, 400, &x);
+        CoordinateSearch(outer_energy, MakeBounds(x), kOuterParams, first, least, 400, &x);
     energy.FixOuter(x);
-    {
-      // Bring the inner midpoints inside the outer ones the outer search settled on.
-      Geometry g = FromParams(x);
-      const double inner_upper = std::min(g.inner_upper, g.upper - MinLip(g.upper, g.half) - 0.01);
-      const double inner_lower = std::min(g.inner_lower, g.lower - MinLip(g.lower, g.half) - 0.01);
-      x[kOpening] = std::max(0.0, inner_upper + inner_lower);
-      x[kInnerMid] = 0.5 * (inner_lower - inner_upper);
-      x[kInnerHalf] = std::clamp(x[kInnerHalf], 0.3 * g.half, g.half);
-      g = FromParams(x);
-      // Inner lower, then inner upper height, the other held (h_u + h_l = opening).
-      auto set_lower = [upper = g.inner_upper](double h, Params* p) { SetGapEdges(upper, h, p); };
-      result.energy_evaluations +=
-          Scan(inner_energy, set_lower, -g.inner_upper, g.lower - MinLip(g.lower, g.half), spacing, &x);
-      const Geometry h = FromParams(x);
-      auto set_upper = [lower = h.inner_lower](double u, Params* p) { SetGapEdges(u, lower, p); };
-      result.energy_evaluations +=
-          Scan(inner_energy, set_upper, -h.inner_lower, h.upper - MinLip(h.upper, h.half), spacing, &x);
-    }
+    result.energy_evaluations += ScanInner(energy, spacing, &x);
     const Geometry searched = FromParams(x);
     raised = searched.upper < kThinUpperShare * searched.lower &&
              RaiseTopOverTeeth(&energy, patch, colours, spacing, 2.0 * reach, &x, &result.energy_evaluations);
     result.energy_evaluations +=
-        CoordinateSearch(inner_energy, MakeBounds(x), inner, first, least, 160, &x);
+        CoordinateSearch(inner_energy, MakeBounds(x), kInnerParams, first, least, 160, &x);
     current = ToTemplate(x, patch);
     const Geometry g = FromParams(x);
     // A new patch only when the mouth moved or grew enough to crowd the patch's margins, or
@@ -393,6 +404,33 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     if (settled || !InsideFrame(bgr, current)) break;
   }
 
+  if (patch.step > 1.0) {
+    // The search ran on a patch coarser than the frame (a mouth over 120 px wide): the
+    // contours are searched again, and the gap and the corners measured, at the frame's own
+    // resolution. Coarse, a 5 px gap is two rows, and the corners' tip model had too few
+    // columns to run at all (a 300 px render read 1.9 px narrow and its gaps 0.5 px small).
+    const double coarse_step = patch.step;
+    patch = BuildPatch(bgr, colours, current, /*full_resolution=*/true);
+    x = ToParams(current, patch);
+    Params prior{};
+    if (previous != nullptr) prior = ToParams(*previous, patch);
+    Energy energy(patch, options_, previous != nullptr ? &prior : nullptr, current.half_width_px);
+    const double hw = current.half_width_px;
+    // A top raised over teeth stays where it was raised, and keeps its gap.
+    std::vector<int> outer = kOuterParams;
+    if (raised) outer.erase(std::find(outer.begin(), outer.end(), kTopV));
+    auto outer_energy = [&energy](const Params& p) { return energy.Outer(p); };
+    if (coarse_step >= kResearchedOuterStep) {
+      result.energy_evaluations +=
+          CoordinateSearch(outer_energy, MakeBounds(x), outer, Steps(hw, 0.25), Steps(hw, 0.03), 400, &x);
+    }
+    energy.FixOuter(x);
+    auto inner_energy = [&energy](const Params& p) { return energy.Inner(p); };
+    if (!raised) result.energy_evaluations += ScanInner(energy, std::max(0.5, 0.02 * hw), &x);
+    result.energy_evaluations +=
+        CoordinateSearch(inner_energy, MakeBounds(x), kInnerParams, Steps(hw, 1.0), Steps(hw, 0.06), 160, &x);
+    current = ToTemplate(x, patch);
+  }
   // Corners, then midpoint heights, each from the columns near it alone.
   const LipTemplate untipped = current;
   if (options_.corner_tips) {

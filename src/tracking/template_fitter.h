@@ -15,9 +15,12 @@
 // Since s is +1 on lips and −1 on skin, each outer boundary settles where s crosses 0, the
 // sub-pixel edge; the interior term vanishes with the opening, so a closed mouth fits an
 // opening of exactly 0. The outer and inner parts are searched in turn (coordinate search
-// with parabolic steps), the patch is recentred when the fit moved, and the four midpoint
-// heights are finally re-measured from the central columns alone, so that a mouth whose
-// curves differ from the template family still reads right at its middle. A small opening
+// with parabolic steps), the patch is recentred when the fit moved (a patch coarser than
+// the frame, for a mouth over 120 px, is then rebuilt at the frame's resolution for the
+// gap's search and the refinements, and from 1.5 px a patch pixel for the outer contours'
+// too), and the four midpoint heights are finally re-measured from the central columns
+// alone, so that a mouth whose curves differ from the template family still reads right
+// at its middle. A small opening
 // (< 3 px) is read from the interior's dark "mass" across the gap, which blur and
 // compression preserve, with a closure threshold below which the lips count as closed; it
 // counts as open only where its middle is far darker or brighter than lip, or has lost the

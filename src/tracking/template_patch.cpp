@@ -60,10 +60,11 @@ void ColumnRows(const Geometry& g, Curve curve, const Patch& patch, int first, i
   }
 }
 
-Patch BuildPatch(const cv::Mat& bgr, const LipColourModel& colours, const LipTemplate& lips) {
+Patch BuildPatch(const cv::Mat& bgr, const LipColourModel& colours, const LipTemplate& lips,
+                 bool full_resolution) {
   Patch patch;
   const double hw = lips.half_width_px;
-  patch.step = std::max(1.0, hw / 60.0);
+  patch.step = full_resolution ? 1.0 : std::max(1.0, hw / 60.0);
   patch.centre_x = lips.centre_x_px;
   patch.centre_y = lips.centre_y_px;
   patch.angle = lips.angle_rad;

@@ -84,8 +84,11 @@ inline double Sample(const std::vector<float>& values, int rows, int column, dou
   return values[base + j] * (1.0 - tau) + values[base + j + 1] * tau;
 }
 
-// Warps the frame into the patch around `lips` and scores every pixel with `colours`.
-Patch BuildPatch(const cv::Mat& bgr, const LipColourModel& colours, const LipTemplate& lips);
+// Warps the frame into the patch around `lips` and scores every pixel with `colours`: one
+// patch pixel per image pixel up to mouths 120 px wide, fewer beyond (for the search's
+// speed), unless `full_resolution`.
+Patch BuildPatch(const cv::Mat& bgr, const LipColourModel& colours, const LipTemplate& lips,
+                 bool full_resolution = false);
 
 // The template in the patch frame, derived from search coordinates.
 struct Geometry {
