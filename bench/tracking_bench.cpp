@@ -2,7 +2,7 @@
 // bench_tracking --dump WIDTH splines|ellipses NOISE BLUR DIR   (one case, frame by frame)
 //
 // Accuracy: drawn mouths (tests/tracking/drawn_mouth.h: ellipses and splines, two noise
-// levels, mouths 40 to 160 px, several seeds), then `dvm render`'s own mouths (plain face
+// levels, mouths 40 to 240 px, several seeds), then `dvm render`'s own mouths (plain face
 // and photograph, motion, noise), encoded as H.264 (CRF 23), tracked from the file,
 // compared with the drawn truth; each table ends with the targets.
 // Speed: every GRID clip, `ffmpeg -threads 1 -i … -f null -` against `TrackVideo`
@@ -12,7 +12,7 @@
 // With no option all parts run. For looking closer at the renders table:
 // DVM_BENCH_DUMP=1 prints every rendered frame's truth and track (DVM_BENCH_DUMP=DIR also
 // keeps the last video and its overlay there), DVM_BENCH_RENDER_MW0=N keeps only the
-// cases of that mouth size.
+// cases of that mouth size, DVM_BENCH_DRAWN_WIDTH=N only the drawn ones of that width.
 
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -111,8 +111,12 @@ void Accuracy(const fs::path& dir, int frames, int seeds) {
       {40, DrawStyle::kSplines, 5, 0.9},  {100, DrawStyle::kSplines, 2, 0.6},
       {100, DrawStyle::kEllipses, 2, 0.6}, {100, DrawStyle::kSplines, 6, 1.0},
       {100, DrawStyle::kEllipses, 6, 1.0}, {160, DrawStyle::kSplines, 6, 1.2},
+      {240, DrawStyle::kSplines, 6, 1.5},  {240, DrawStyle::kEllipses, 6, 1.5},
   };
   for (const Case& c : cases) {
+    if (const char* only = std::getenv("DVM_BENCH_DRAWN_WIDTH")) {
+      if (c.width_px != std::atof(only)) continue;
+    }
     SeedSummary sum;
     for (int s = 0; s < seeds; ++s) sum.Add(RunDrawn(dir, c, 11u + static_cast<unsigned>(s), frames), seeds);
     std::printf("%6.0f %-8s %5.1f %4.1f | %7.3f %+7.3f %7.3f %7.3f %7.3f %7.3f | %5.1f%% %5d\n", c.width_px,
@@ -201,6 +205,7 @@ void RenderedAccuracy(const fs::path& dir, int frames, int seeds) {
   const bool photo = fs::exists(dvm::render::kSampleFacePhoto);
   std::vector<RenderCase> cases = {
       {40, false, false, 2, 0.6}, {100, false, false, 2, 0.6}, {100, false, true, 6, 1.0}, {160, false, true, 6, 1.2},
+      {240, false, true, 6, 1.5}, {320, false, true, 6, 1.8},
   };
   if (photo) {
     // GRID's size on the photo face, still and moving, then the sample corpus' framing.
