@@ -93,5 +93,10 @@ int main(int argc, char** argv) {
           }
           std::cerr << "\n";
         }
+        if (result.frames > 0 && result.lost_frames >= result.frames && !options.use_roi) {
+          std::cerr << options.input << ": no mouth found on any frame. It is searched below a "
+                    << "frontal face, which needs the eyes and chin in view; for a close-up of the "
+                    << "mouth give its region with --roi x,y,w,h\n";
+        }
       });
 }

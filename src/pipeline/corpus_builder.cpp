@@ -248,8 +248,9 @@ Measurement MeasureVideo(const ManifestEntry& entry, const MeasureOptions& optio
   const tracking::TrackVideoResult tracked = tracking::TrackVideo(track);
   if (tracked.frames == 0) throw std::invalid_argument("'" + path + "': the video has no frames");
   if (tracked.lost_frames >= tracked.frames) {
+    const std::string hint = options.use_roi ? "" : " (for close-ups of the mouth, give its region: --roi)";
     throw std::invalid_argument("'" + path + "': no face or mouth found: the tracker lost all " +
-                                std::to_string(tracked.frames) + " frames");
+                                std::to_string(tracked.frames) + " frames" + hint);
   }
   Measurement m;
   m.track_csv = io::FormatTrack(tracked.track);

@@ -83,5 +83,27 @@ TEST(Cli, PlotWritesAPng) {
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
 }
 
+// A close-up of the mouth has no face for the detector to find: every frame goes out lost,
+// and the message says how to give the mouth's region instead. With it, nothing is lost.
+TEST(Cli, TrackingACloseUpWithoutAFaceSuggestsTheRoi) {
+  for (const char* program : {"/dvm-render", "/dvm-track"}) {
+    if (!std::filesystem::exists(std::string(DVM_BIN_DIR) + program)) GTEST_SKIP();
+  }
+  testing::TempDir dir;
+  const std::string video = dir.File("close-up.mp4");
+  auto r = RunDvm("render --pinyin a1 --size 480x270 --mouth-width-px 160 -o " + video + " --truth " +
+                      dir.File("truth.csv"),
+                  dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunDvm("track " + video + " -o " + dir.File("lost.csv"), dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("no mouth found on any frame"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--roi"), std::string::npos) << r.err;
+  r = RunDvm("track " + video + " -o " + dir.File("found.csv") + " --roi 120,110,240,120", dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("no mouth found"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("lost"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace dvm
