@@ -416,11 +416,11 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     if (previous != nullptr) prior = ToParams(*previous, patch);
     Energy energy(patch, options_, previous != nullptr ? &prior : nullptr, current.half_width_px);
     const double hw = current.half_width_px;
-    // A top raised over teeth stays where it was raised, and keeps its gap.
-    std::vector<int> outer = kOuterParams;
-    if (raised) outer.erase(std::find(outer.begin(), outer.end(), kTopV));
-    auto outer_energy = [&energy](const Params& p) { return energy.Outer(p); };
     if (coarse_step >= kResearchedOuterStep) {
+      // A top raised over teeth stays where it was raised, and keeps its gap.
+      std::vector<int> outer = kOuterParams;
+      if (raised) outer.erase(std::find(outer.begin(), outer.end(), kTopV));
+      auto outer_energy = [&energy](const Params& p) { return energy.Outer(p); };
       result.energy_evaluations +=
           CoordinateSearch(outer_energy, MakeBounds(x), outer, Steps(hw, 0.25), Steps(hw, 0.03), 400, &x);
     }
