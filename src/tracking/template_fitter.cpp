@@ -404,11 +404,13 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     if (settled || !InsideFrame(bgr, current)) break;
   }
 
-  if (patch.step > 1.0) {
+  if (patch.step > 1.0 && InsideFrame(bgr, current)) {
     // The search ran on a patch coarser than the frame (a mouth over 120 px wide): the
     // contours are searched again, and the gap and the corners measured, at the frame's own
     // resolution. Coarse, a 5 px gap is two rows, and the corners' tip model had too few
     // columns to run at all (a 300 px render read 1.9 px narrow and its gaps 0.5 px small).
+    // Not for a template that has left the frame (it scores no confidence anyway): one that
+    // grew from a bad start to 5000 px across asked for a patch of 10⁸ pixels.
     const double coarse_step = patch.step;
     patch = BuildPatch(bgr, colours, current, /*full_resolution=*/true);
     x = ToParams(current, patch);

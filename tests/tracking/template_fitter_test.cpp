@@ -133,6 +133,27 @@ TEST(TemplateFitter, SkinWithoutLipsGivesLowConfidence) {
   EXPECT_LT(lost.confidence, 0.3);
 }
 
+// A start far larger than the frame (as a bad candidate can grow into) is fitted on the
+// search's coarse patch and given no confidence; it is not measured again at the frame's
+// resolution, which asked for a patch of 10⁸ pixels and ran out of memory.
+TEST(TemplateFitter, ATemplateLargerThanTheFrameGivesNoConfidence) {
+  const DrawnMouth m = Mouth(80, 10.0);
+  DrawOptions options;
+  cv::RNG rng(5);
+  const cv::Mat frame = DrawMouthFrame(m, options, cv::Size(192, 144), &rng);
+  const FitResult fit = FitFromScratch(frame, m);
+  LipColourModel colours;
+  colours.Learn(TemplateFitter::SampleColours(frame, fit.lips), 1.0);
+  // All lip: the search finds no edge to shrink the template to.
+  const cv::Mat lips_only(frame.size(), CV_8UC3, cv::Scalar(options.lip[0], options.lip[1], options.lip[2]));
+  LipTemplate huge = fit.lips;
+  huge.half_width_px = 5000.0;
+  huge.outer_upper_px = 5000.0;
+  huge.outer_lower_px = 8000.0;
+  const FitResult lost = TemplateFitter().Fit(lips_only, colours, huge, nullptr);
+  EXPECT_EQ(lost.confidence, 0.0);
+}
+
 TEST(TemplateFitter, OptionsSayWhatIsWrong) {
   FitOptions options;
   std::string why;
