@@ -1,5 +1,6 @@
 // bench_tracking [--accuracy] [--speed] [--live] [--frames N] [--seeds N]
-// bench_tracking --dump WIDTH splines|ellipses NOISE BLUR DIR   (one case, frame by frame)
+// bench_tracking --dump WIDTH splines|ellipses NOISE BLUR DIR   (one case, frame by frame;
+//                seed 11, or DVM_BENCH_SEED)
 //
 // Accuracy: drawn mouths (tests/tracking/drawn_mouth.h: ellipses and splines, two noise
 // levels, mouths 40 to 240 px, several seeds), then `dvm render`'s own mouths (plain face
@@ -20,6 +21,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -92,11 +94,16 @@ ErrorStats RunDrawn(const fs::path& dir, const Case& c, unsigned seed, int frame
   const auto result = dvm::tracking::TrackVideo(options);
   const auto tracked = Tracked(result.track);
   if (dump) {
-    std::printf("frame  width(t/m)  opening(t/m)  upper(t/m)  lower(t/m)  ok\n");
+    std::printf("frame  width(t/m)  opening(t/m)  upper(t/m)  lower(t/m)  ok  centre_x(t/m)  centre_y(t/m)  "
+                "angle(t/m)\n");
     for (size_t k = 0; k < truth.size() && k < tracked.size(); ++k) {
-      std::printf("%4zu  %6.2f %6.2f  %6.2f %6.2f  %6.2f %6.2f  %6.2f %6.2f  %d\n", k, truth[k].width_px,
-                  tracked[k].width_px, truth[k].opening_px, tracked[k].opening_px, truth[k].upper_px,
-                  tracked[k].upper_px, truth[k].lower_px, tracked[k].lower_px, tracked[k].ok ? 1 : 0);
+      const std::vector<double>& where = result.track.frames[k].extra;  // centre x, centre y, angle
+      auto at = [&where](size_t i) { return i < where.size() ? where[i] : std::nan(""); };
+      std::printf("%4zu  %6.2f %6.2f  %6.2f %6.2f  %6.2f %6.2f  %6.2f %6.2f  %d  %7.2f %7.2f  %7.2f %7.2f  %+.4f %+.4f\n",
+                  k, truth[k].width_px, tracked[k].width_px, truth[k].opening_px, tracked[k].opening_px,
+                  truth[k].upper_px, tracked[k].upper_px, truth[k].lower_px, tracked[k].lower_px,
+                  tracked[k].ok ? 1 : 0, truth[k].centre_x_px, at(0), truth[k].centre_y_px, at(1),
+                  truth[k].angle_rad, at(2));
     }
   }
   return dvm::testing::CompareWithTruth(truth, tracked);
@@ -385,7 +392,9 @@ int main(int argc, char** argv) {
     }
   }
   if (!dump_dir.empty()) {
-    const ErrorStats e = RunDrawn(dump_dir, dump_case, 11u, frames, true);
+    const char* seed = std::getenv("DVM_BENCH_SEED");
+    const unsigned dump_seed = seed != nullptr ? static_cast<unsigned>(std::atoi(seed)) : 11u;
+    const ErrorStats e = RunDrawn(dump_dir, dump_case, dump_seed, frames, true);
     std::printf("%s\n", e.Describe().c_str());
     return 0;
   }
