@@ -115,6 +115,16 @@ class OverlayStream {
   media::VideoFrame canvas_;
 };
 
+// A region given for the mouth must lie in the frames: one beyond them (coordinates from a
+// larger copy of the video, say) left every frame lost with no word why.
+void CheckRoiInFrame(const MouthRegionPx& roi, const media::VideoFrame& frame, const std::string& name) {
+  if (roi.x + roi.width <= frame.width && roi.y + roi.height <= frame.height) return;
+  throw std::runtime_error("'" + name + "': the mouth region " + std::to_string(roi.x) + "," + std::to_string(roi.y) +
+                           "," + std::to_string(roi.width) + "," + std::to_string(roi.height) +
+                           " (x,y,w,h) reaches beyond its " + std::to_string(frame.width) + "×" +
+                           std::to_string(frame.height) + " frames");
+}
+
 }  // namespace
 
 io::Track EmptyTrack() {
@@ -187,6 +197,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   };
   media::VideoFrame frame;
   while (source->Next(&frame)) {
+    if (result.frames == 0 && options.use_roi) CheckRoiInFrame(options.roi, frame, source->name());
     const MouthObservation seen = track(tracker, frame);
     if (seen.ok && !held.empty()) {
       // Backwards from here, on a copy of the tracker as this frame left it, until its

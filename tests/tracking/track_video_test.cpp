@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -180,6 +181,32 @@ TEST(TrackVideo, NonVideoInputFailsAndLeavesNoOutput) {
   options.track_path = (dir.path() / "track.csv").string();
   EXPECT_ANY_THROW(TrackVideo(options));
   EXPECT_FALSE(fs::exists(options.track_path));
+}
+
+// A mouth region beyond the frames is an error that names the file and the frame size, not
+// a track of lost frames; nothing is written.
+TEST(TrackVideo, ARegionBeyondTheFramesFailsAndLeavesNoOutput) {
+  ScratchDir dir;
+  const Rendered r = Render(60, DrawStyle::kSplines, 2.0, 0.6, 3, 4);  // 160×120 frames
+  const std::string video = (dir.path() / "in.mp4").string();
+  testing::WriteVideo(video, r.frames, 23);
+  TrackVideoOptions options;
+  options.input = video;
+  options.track_path = (dir.path() / "track.csv").string();
+  options.use_roi = true;
+  for (const MouthRegionPx roi : {MouthRegionPx{1000, 1000, 50, 50}, MouthRegionPx{140, 20, 40, 30}}) {
+    options.roi = roi;
+    try {
+      TrackVideo(options);
+      ADD_FAILURE() << "no error for the region at " << roi.x << "," << roi.y;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("in.mp4"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("160×120"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(options.track_path));
+  }
+  options.roi = {100, 60, 60, 60};  // up to the frame's edge: fine
+  EXPECT_EQ(TrackVideo(options).frames, 3);
 }
 
 TEST(TrackVideo, CommandTracksAY4mStreamOnStandardInput) {
