@@ -334,6 +334,12 @@ bool InsideFrame(const cv::Mat& bgr, const LipTemplate& lips) {
          lips.centre_y_px + lips.outer_lower_px * 2.0 <= bgr.rows;
 }
 
+// Whether InsideFrame could hold at some centre: the template is small enough for the frame.
+bool FitsInFrame(const cv::Mat& bgr, const LipTemplate& lips) {
+  return 3.0 * lips.half_width_px <= bgr.cols + 1.0 &&
+         2.0 * (lips.outer_upper_px + lips.outer_lower_px) <= bgr.rows + 1.0;
+}
+
 }  // namespace
 
 bool FitOptions::IsValid(std::string* why) const {
@@ -404,13 +410,15 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     if (settled || !InsideFrame(bgr, current)) break;
   }
 
-  if (patch.step > 1.0 && InsideFrame(bgr, current)) {
+  // Only for a template that could lie inside the frame somewhere: one that grew from a bad
+  // start to 5000 px across asked for a full-resolution patch of 10⁸ pixels, and could never
+  // score any confidence. One only partly out of the frame is still measured: this stage
+  // can bring it back in.
+  if (patch.step > 1.0 && FitsInFrame(bgr, current)) {
     // The search ran on a patch coarser than the frame (a mouth over 120 px wide): the
     // contours are searched again, and the gap and the corners measured, at the frame's own
     // resolution. Coarse, a 5 px gap is two rows, and the corners' tip model had too few
     // columns to run at all (a 300 px render read 1.9 px narrow and its gaps 0.5 px small).
-    // Not for a template that has left the frame (it scores no confidence anyway): one that
-    // grew from a bad start to 5000 px across asked for a patch of 10⁸ pixels.
     const double coarse_step = patch.step;
     patch = BuildPatch(bgr, colours, current, /*full_resolution=*/true);
     x = ToParams(current, patch);
