@@ -333,6 +333,32 @@ bool FitNarrowGap(const Patch& patch, const Geometry& g, double* upper_shift_px,
   return true;
 }
 
+// The integral over fractional rows r0 to r1 of a column's lip-vs-skin scores clamped to
+// [from, 1] and mapped onto [−1, 1], linearly interpolated between rows as Prefix
+// integrates patch.m (which is this with from = −1).
+double ScoreIntegral(const Patch& patch, int column, double r0, double r1, double from) {
+  const size_t base = static_cast<size_t>(column) * patch.rows;
+  auto value = [&](int j) {
+    const double s = std::clamp<double>(patch.s[base + std::clamp(j, 0, patch.rows - 1)], from, 1.0);
+    return 2.0 * (s - from) / (1.0 - from) - 1.0;
+  };
+  auto at = [&](double r) {
+    if (r <= 0.0) return value(0);
+    if (r >= patch.rows - 1) return value(patch.rows - 1);
+    const int j = static_cast<int>(r);
+    const double tau = r - j;
+    return value(j) * (1.0 - tau) + value(j + 1) * tau;
+  };
+  double sum = 0.0, last_r = r0, last_v = at(r0);
+  for (int j = static_cast<int>(std::floor(r0)) + 1; j < r1; ++j) {
+    const double v = value(j);
+    sum += 0.5 * (last_v + v) * (j - last_r);
+    last_r = j;
+    last_v = v;
+  }
+  return sum + 0.5 * (last_v + at(r1)) * (r1 - last_r);
+}
+
 // A corner re-measured from the columns near it alone. Each column's "mouth mass" (the
 // integral of (s + 1)/2, s clamped to [−1, 1], over a fixed band about the corner line:
 // the mouth's thickness in px there, lips and interior alike) is preserved by blur and by
@@ -343,6 +369,16 @@ bool FitNarrowGap(const Patch& patch, const Geometry& g, double* upper_shift_px,
 // fitted by least squares to the columns from 6 px beyond the tip to R inside (R = 4 to
 // 6 px). side = +1 for the right corner, −1 for the left; returns the tip in the patch
 // frame (u, v), v from the columns' centroids (see the end).
+//
+// Where the skin beyond a pointed tip scores below −1 (skin lighter than the colour
+// model's mean: −1.19 beyond the drawn splines' tips, −1.0 beyond `dvm render`'s), the
+// clamp at −1 drops the paler part of the tip's blurred pixels, and more of it the thinner
+// the tip: 240 px splines read 1.06 px narrow. So for a pointed tip the mass is counted
+// from just above that skin's own level (measured 4.5 to 6 px beyond the corner). Not for a
+// round end: around a thick end H.264's halved chroma leaves the skin 1–3 px out above
+// that level, and counted, it read as more round end (ellipses 0.15–0.65 px wider); nor for
+// mouths under 60 px, where the tips' reach is averaged over the track and the fragile
+// thin upper lips of 40 px mouths moved with it.
 cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
   constexpr double kTipReachPx = 0.5, kTipReachShare = 0.02;
   const double tilt = g.sin_a / g.cos_a;
@@ -355,7 +391,43 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
   const double bottom_in = ColumnV(g, Curve::kLower, inner_u, nullptr);
   const double line_in = corner.y - side * reach * g.sin_a;
   const double above = line_in - top_in + 3.0, below = bottom_in - line_in + 3.0;
-  std::vector<double> d0, mass;
+  // The score from which mass is counted (see above): −1, or for a pointed tip of a mouth
+  // from 60 px (fully from 100 px) kSkinMargin above the skin's level beyond it, not below
+  // the fold (what lies within the margin is noise and the codec's halo: counted from the
+  // level itself, `dvm render`'s 100–320 px mouths read 0.05–0.1 px wider).
+  constexpr double kSkinFromPx = 4.5, kSkinMargin = 0.05;
+  constexpr double kLowestSkin = -1.25;  // the fold: lip_colour_model.cpp
+  const double pointed = (1.0 - std::clamp((3.0 * g.blunt - 0.3) / 0.4, 0.0, 1.0)) *
+                         std::clamp((g.half - 30.0) / 20.0, 0.0, 1.0);
+  double score_floor = -1.0;
+  if (pointed > 0.0) {
+    double sum = 0.0;
+    int count = 0;
+    for (int i = 0; i < patch.cols; ++i) {
+      const double u = patch.U(i);
+      const double d = side * (corner.x - u);
+      if (d < -6.0 || d > -kSkinFromPx) continue;
+      const double line = corner.y + (u - corner.x) * tilt;
+      const int j0 = std::max(0, static_cast<int>(std::ceil(patch.Row(line - above))));
+      const int j1 = std::min(patch.rows - 1, static_cast<int>(std::floor(patch.Row(line + below))));
+      const size_t base = static_cast<size_t>(i) * patch.rows;
+      for (int j = j0; j <= j1; ++j) sum += patch.s[base + j];
+      count += std::max(0, j1 - j0 + 1);
+    }
+    if (count > 0) {
+      const double skin = std::clamp(sum / count + kSkinMargin, kLowestSkin, -1.0);
+      score_floor = -1.0 + pointed * (skin + 1.0);
+    }
+  }
+  auto plain_integral = [&](int i, double r0, double r1) {
+    return Prefix(patch.m, patch.pm, patch.rows, i, r1) - Prefix(patch.m, patch.pm, patch.rows, i, r0);
+  };
+  auto integral_from_floor = [&](int i, double r0, double r1) {
+    return score_floor < -1.0 ? ScoreIntegral(patch, i, r0, r1, score_floor) : plain_integral(i, r0, r1);
+  };
+  // mass for the tip model; plain_mass counted from −1, for the tip's v below (a floor
+  // under the skin's score would add a baseline there that reads as thickness).
+  std::vector<double> d0, mass, plain_mass;
   std::vector<std::vector<double>> coverage;  // per column: mouth cover (0 to 1) per row
   const int band_above = static_cast<int>(std::ceil(above / patch.step));
   const int band_rows = band_above + static_cast<int>(std::ceil(below / patch.step)) + 1;
@@ -365,18 +437,18 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
     if (d < -6.0 || d > reach) continue;
     const double line = corner.y + (u - corner.x) * tilt;
     const double r0 = patch.Row(line - above), r1 = patch.Row(line + below);
-    double integral = Prefix(patch.m, patch.pm, patch.rows, i, r1) -
-                      Prefix(patch.m, patch.pm, patch.rows, i, r0);
+    double integral = integral_from_floor(i, r0, r1), plain = plain_integral(i, r0, r1);
     // The fitted interior counts as mouth whatever its colour (teeth, dark, and the grey
     // where they meet).
     const double r_iu = std::clamp(patch.Row(ColumnV(g, Curve::kInnerUpper, u, nullptr)), r0, r1);
     const double r_il = std::clamp(patch.Row(ColumnV(g, Curve::kInnerLower, u, nullptr)), r0, r1);
     if (r_il > r_iu) {
-      integral += (r_il - r_iu) - (Prefix(patch.m, patch.pm, patch.rows, i, r_il) -
-                                   Prefix(patch.m, patch.pm, patch.rows, i, r_iu));
+      integral += (r_il - r_iu) - integral_from_floor(i, r_iu, r_il);
+      plain += (r_il - r_iu) - plain_integral(i, r_iu, r_il);
     }
     d0.push_back(d);
     mass.push_back(0.5 * (integral + (r1 - r0)) * patch.step);
+    plain_mass.push_back(0.5 * (plain + (r1 - r0)) * patch.step);
     // The column's mouth cover, row by row from the corner line (for the tip's v).
     const double r_line = patch.Row(line);
     std::vector<double> cover(band_rows);
@@ -505,7 +577,7 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
   double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
   std::vector<double> c(band_rows);
   for (size_t k = 0; k < n; ++k) {
-    if (mass[k] < 0.5) continue;
+    if (plain_mass[k] < 0.5) continue;
     double own = 0.0;
     int top = -1, bottom = -1;  // the first and last rows covered at least ½
     for (int t = 0; t < band_rows; ++t) {
@@ -520,7 +592,7 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
     double top_v = top, bottom_v = bottom;  // the ½ crossings, interpolated
     if (top > 0) top_v -= (c[top] - 0.5) / std::max(1e-9, c[top] - c[top - 1]);
     if (bottom + 1 < band_rows) bottom_v += (c[bottom] - 0.5) / std::max(1e-9, c[bottom] - c[bottom + 1]);
-    const double thick = mass[k], w = mass[k];
+    const double thick = plain_mass[k], w = plain_mass[k];
     const double y = (0.5 * (top_v + bottom_v) - band_above) * patch.step;
     sw += w;
     sx += w * thick;

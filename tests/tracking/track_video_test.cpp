@@ -98,6 +98,28 @@ TEST(TrackVideo, FortyPixelMouthsMeetTheAccuracyTargets) {
   }
 }
 
+// A 240 px mouth's pointed tips thin out over several px, where the skin beyond them scores
+// below −1: counted from −1, their paler blurred pixels were lost and the width read ~1 px
+// narrow (bench_tracking --accuracy: 1.21 px MAE over 6 seeds, 0.80 now). Single 40-frame
+// clips range widely (0.5–1.2 px over seeds 11–20), so three are pooled: before, 1.22 px.
+TEST(TrackVideo, LargePointedTipsMeetTheWidthTarget) {
+  ScratchDir dir;
+  double mae = 0.0, bias = 0.0;
+  std::string described;
+  for (unsigned seed : {12u, 13u, 14u}) {
+    const Rendered r = Render(240, DrawStyle::kSplines, 6.0, 1.5, 40, seed);
+    const testing::ErrorStats e = TrackRendered(r, dir.path());
+    described += "seed " + std::to_string(seed) + ": " + e.Describe() + "\n";
+    EXPECT_EQ(e.lost, 0);
+    EXPECT_LE(e.mae_opening, 0.5);
+    mae += e.mae_width / 3.0;
+    bias += e.mean_signed_width / 3.0;
+  }
+  SCOPED_TRACE(described);
+  EXPECT_LE(mae, 1.0);
+  EXPECT_GT(bias, -0.6);
+}
+
 // Spline-drawn lips end in pointed tips that thin out below the lip score's reach: the
 // template's own corners stop short of them ('visible' corners), the corner refinement
 // extrapolates to the tip ('tip', the default, as the drawn truth measures).
