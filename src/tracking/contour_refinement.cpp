@@ -425,7 +425,7 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
   auto integral_from_floor = [&](int i, double r0, double r1) {
     return score_floor < -1.0 ? ScoreIntegral(patch, i, r0, r1, score_floor) : plain_integral(i, r0, r1);
   };
-  // mass for the tip model; plain_mass counted from −1, for the tip's v below (a floor
+  // `mass` feeds the tip model; `plain_mass`, counted from −1, the tip's v below (a floor
   // under the skin's score would add a baseline there that reads as thickness).
   std::vector<double> d0, mass, plain_mass;
   std::vector<std::vector<double>> coverage;  // per column: mouth cover (0 to 1) per row

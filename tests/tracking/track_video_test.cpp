@@ -53,14 +53,21 @@ std::vector<testing::TrackedMouth> Tracked(const io::Track& track) {
   return out;
 }
 
-testing::ErrorStats TrackRendered(const Rendered& r, const fs::path& dir, bool corner_tips = true) {
-  const std::string video = (dir / "mouth.mp4").string();
-  testing::WriteVideo(video, r.frames, 23);
+// r's frames written to dir/in.mp4 (H.264), and the options that track it, with r's mouth
+// region, into dir/track.csv.
+TrackVideoOptions WrittenClip(const Rendered& r, const fs::path& dir) {
   TrackVideoOptions options;
-  options.corner_tips = corner_tips;
-  options.input = video;
+  options.input = (dir / "in.mp4").string();
+  testing::WriteVideo(options.input, r.frames, 23);
+  options.track_path = (dir / "track.csv").string();
   options.use_roi = true;
   options.roi = r.roi;
+  return options;
+}
+
+testing::ErrorStats TrackRendered(const Rendered& r, const fs::path& dir, bool corner_tips = true) {
+  TrackVideoOptions options = WrittenClip(r, dir);
+  options.corner_tips = corner_tips;
   const TrackVideoResult result = TrackVideo(options);
   EXPECT_EQ(result.frames, static_cast<long>(r.frames.size()));
   return testing::CompareWithTruth(r.truth, Tracked(result.track));
@@ -138,14 +145,8 @@ TEST(TrackVideo, CornerTipsReachFurtherThanVisibleCorners) {
 TEST(TrackVideo, WritesTheTrackCsvAndAnOverlayVideo) {
   ScratchDir dir;
   const Rendered r = Render(60, DrawStyle::kSplines, 2.0, 0.6, 20, 4);
-  const std::string video = (dir.path() / "in.mp4").string();
-  testing::WriteVideo(video, r.frames, 23);
-  TrackVideoOptions options;
-  options.input = video;
-  options.track_path = (dir.path() / "track.csv").string();
+  TrackVideoOptions options = WrittenClip(r, dir.path());
   options.overlay_path = (dir.path() / "overlay.mp4").string();
-  options.use_roi = true;
-  options.roi = r.roi;
   options.keep_frames = false;
   const TrackVideoResult result = TrackVideo(options);
   EXPECT_TRUE(result.track.frames.empty());
@@ -176,13 +177,7 @@ TEST(TrackVideo, WritesTheTrackCsvAndAnOverlayVideo) {
 TEST(TrackVideo, DISABLED_SixtyPixelSplineMouthsMeetTheWidthTarget) {
   ScratchDir dir;
   const Rendered r = Render(60, DrawStyle::kSplines, 2.0, 0.6, 20, 4);
-  const std::string video = (dir.path() / "in.mp4").string();
-  testing::WriteVideo(video, r.frames, 23);
-  TrackVideoOptions options;
-  options.input = video;
-  options.track_path = (dir.path() / "track.csv").string();
-  options.use_roi = true;
-  options.roi = r.roi;
+  const TrackVideoOptions options = WrittenClip(r, dir.path());
   TrackVideo(options);
   const io::Track track = io::ReadTrack(options.track_path);
   ASSERT_EQ(track.frames.size(), r.truth.size());
@@ -210,12 +205,7 @@ TEST(TrackVideo, NonVideoInputFailsAndLeavesNoOutput) {
 TEST(TrackVideo, ARegionBeyondTheFramesFailsAndLeavesNoOutput) {
   ScratchDir dir;
   const Rendered r = Render(60, DrawStyle::kSplines, 2.0, 0.6, 3, 4);  // 160×120 frames
-  const std::string video = (dir.path() / "in.mp4").string();
-  testing::WriteVideo(video, r.frames, 23);
-  TrackVideoOptions options;
-  options.input = video;
-  options.track_path = (dir.path() / "track.csv").string();
-  options.use_roi = true;
+  TrackVideoOptions options = WrittenClip(r, dir.path());
   for (const MouthRegionPx roi : {MouthRegionPx{1000, 1000, 50, 50}, MouthRegionPx{140, 20, 40, 30}}) {
     options.roi = roi;
     try {
