@@ -307,7 +307,7 @@ void Speed(const fs::path& dir) {
       }
     }
     std::printf("%-22s %7ld | %10.0f %10.0f | %9.3f %9.3f %6.2f | %5ld\n", clip.filename().c_str(), best.frames,
-                best.frames / decode, best.frames / track, best.mean_work_ms, best.max_work_ms, decode / track,
+                best.frames / decode, best.frames / track, best.mean_work_ms, best.max_fit_work_ms, decode / track,
                 best.lost_frames);
     all_frames += best.frames;
     all_decode += decode;
@@ -318,7 +318,9 @@ void Speed(const fs::path& dir) {
               "(targets: >= 1000 fps and ratio >= 0.25)\n", all_frames / all_decode, all_frames / all_track,
               all_decode / all_track);
   std::printf("(both include start-up: ffmpeg's process, the tracker's face cascade and first search; "
-              "'mean ms' is the tracker's own work per frame, decoding excluded)\n\n");
+              "'mean ms' is the tracker's own work per frame, decoding excluded;\n"
+              " 'max ms' its largest on a frame fitted from the last one, not the first frame's search for the "
+              "face)\n\n");
 }
 
 void LiveAndMemory(const fs::path& dir) {
@@ -339,9 +341,10 @@ void LiveAndMemory(const fs::path& dir) {
       options.keep_frames = false;
       const auto result = dvm::tracking::TrackVideo(options);
       std::printf("live 25 fps stream (ffmpeg -re → FIFO, y4m): %ld frames tracked, %ld dropped, %ld lost; "
-                  "work per frame mean %.3f ms, max %.3f ms (target < 5 ms)\n",
+                  "work per frame mean %.3f ms, max %.3f ms (target < 5 ms); with the first frame's search "
+                  "for the face, max %.3f ms\n",
                   result.frames, result.source.frames_dropped, result.lost_frames, result.mean_work_ms,
-                  result.max_work_ms);
+                  result.max_fit_work_ms, result.max_work_ms);
     }
   }
   // Memory: peak RSS after a 3 s clip, then after the same clip looped 40× (2 min).

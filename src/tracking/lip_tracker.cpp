@@ -130,13 +130,13 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
     frames_since_search_ = 0;
     tracking_ = Start(bgr);
     poor_fits_ = 0;
+    MouthObservation seen = last_observation_;
+    seen.searched = true;
     if (!tracking_) {
-      MouthObservation lost = last_observation_;
-      lost.ok = false;
-      lost.confidence = 0.0;
-      return lost;
+      seen.ok = false;
+      seen.confidence = 0.0;
     }
-    return last_observation_;
+    return seen;
   }
   FitHints hints = hints_;
   const double reach_adaptation = ReachAdaptation(options_.tip_reach_adaptation, hints_.rest_half_width_px);

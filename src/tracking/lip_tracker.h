@@ -48,6 +48,7 @@ struct MouthObservation {
   LipTemplate lips;
   MouthMeasures measures;
   double confidence = 0.0;  // 0..1
+  bool searched = false;    // this frame ran the search for the mouth (face cascade, start)
 };
 
 class LipTracker {

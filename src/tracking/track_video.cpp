@@ -193,6 +193,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
     const double ms = MillisecondsSince(start);
     work_ms += ms;
     result.max_work_ms = std::max(result.max_work_ms, ms);
+    if (!seen.searched) result.max_fit_work_ms = std::max(result.max_fit_work_ms, ms);
     return seen;
   };
   media::VideoFrame frame;

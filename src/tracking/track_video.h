@@ -61,9 +61,12 @@ struct TrackVideoResult {
   long backward_frames = 0;  // of the tracked ones, found by tracking backwards
   media::FrameSourceReport source;  // damaged and dropped frames, messages
   double seconds = 0.0;             // wall time of the whole run
-  // Tracking work per frame (fit, colour update, CSV row; not decoding), ms.
+  // Tracking work per frame (fit, colour update, CSV row; not decoding), ms; the largest
+  // over all frames, and over the frames fitted from the last one (not searching for the
+  // mouth: the face cascade and the start's fit run on the first frame and after a loss).
   double mean_work_ms = 0.0;
   double max_work_ms = 0.0;
+  double max_fit_work_ms = 0.0;
 };
 
 // Throws std::invalid_argument for bad options or a non-video input, std::runtime_error

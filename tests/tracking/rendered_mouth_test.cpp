@@ -133,6 +133,21 @@ double WideOpenError(double mw0, const render::MouthParametersMw& open) {
   return worst;
 }
 
+// The first frame runs the search for the mouth and says so; the frames fitted from it do
+// not (TrackVideo keeps their work apart: the 5 ms live budget is a fitted frame's).
+TEST(RenderedMouth, OnlyTheFirstFrameSearchesForTheMouth) {
+  render::FaceScene face(PlainScene(60.0, 0.6));
+  media::VideoFrame frame;
+  std::optional<LipTracker> tracker;
+  for (int k = 0; k < 6; ++k) {
+    const render::FrameTruth truth = face.Render(40.0 * k, {1.0, 0.1 * (k % 3), 0.13, 0.15}, &frame);
+    if (!tracker) tracker.emplace(AroundTheMouth(truth, 60.0));
+    const MouthObservation seen = tracker->Track(Image(frame));
+    EXPECT_TRUE(seen.ok) << "frame " << k;
+    EXPECT_EQ(seen.searched, k == 0) << "frame " << k;
+  }
+}
+
 // The sample corpus' "a": the jaw wide open stretches the lower lip to 3.5 px of its
 // 25 px outer height at 60 px; the inner contour had been kept 0.2 of the outer height
 // from the outer one, and the opening read 1.9 px small. Stretched further (a reference
