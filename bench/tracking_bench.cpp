@@ -320,7 +320,7 @@ void Speed(const fs::path& dir) {
   std::printf("(both include start-up: ffmpeg's process, the tracker's face cascade and first search; "
               "'mean ms' is the tracker's own work per frame, decoding excluded;\n"
               " 'max ms' its largest on a frame fitted from the last one, not the first frame's search for the "
-              "face)\n\n");
+              "mouth)\n\n");
 }
 
 void LiveAndMemory(const fs::path& dir) {

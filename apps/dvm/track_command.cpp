@@ -84,12 +84,21 @@ int main(int argc, char** argv) {
         if (terminal) std::cerr << "\n";
         for (const std::string& message : result.source.messages) std::cerr << message << "\n";
         if (result.source.frames_damaged > 0 || result.source.frames_dropped > 0 ||
-            result.lost_frames > 0 || result.backward_frames > 0 || terminal) {
+            result.lost_frames > 0 || result.backward_frames > 0 || terminal || result.live) {
           std::cerr << options.input << ": " << result.frames << " frames tracked, "
                     << result.lost_frames << " lost, " << result.source.frames_damaged
                     << " damaged and skipped, " << result.source.frames_dropped << " dropped (live)";
           if (result.backward_frames > 0) {
             std::cerr << "; " << result.backward_frames << " of them tracked backwards from where the mouth was found";
+          }
+          if (result.live) {
+            // What a live user checks against the frame interval: a fitted frame's work,
+            // apart from the searches for the face (the first frame, and after a loss).
+            char work[160];
+            std::snprintf(work, sizeof work, "; tracking work %.2f ms a frame on average, a fitted frame's at most "
+                          "%.2f ms, a search for the mouth's %.1f ms", result.mean_work_ms, result.max_fit_work_ms,
+                          result.max_work_ms);
+            std::cerr << work;
           }
           std::cerr << "\n";
         }

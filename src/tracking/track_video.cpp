@@ -231,6 +231,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   }
   emit_held();
   result.source = source->report();
+  result.live = source->live();
   if (result.frames == 0) {
     throw std::runtime_error("'" + source->name() + "': no video frame could be decoded");
   }

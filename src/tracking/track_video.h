@@ -59,6 +59,7 @@ struct TrackVideoResult {
   long frames = 0;
   long lost_frames = 0;
   long backward_frames = 0;  // of the tracked ones, found by tracking backwards
+  bool live = false;         // frames came in real time (a camera, or --live)
   media::FrameSourceReport source;  // damaged and dropped frames, messages
   double seconds = 0.0;             // wall time of the whole run
   // Tracking work per frame (fit, colour update, CSV row; not decoding), ms; the largest

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.h"
 #include "io/curve_csv.h"
 #include "tracking/drawn_mouth.h"
 #include "tracking/video_fixtures.h"
@@ -238,6 +239,14 @@ TEST(TrackVideo, CommandTracksAY4mStreamOnStandardInput) {
     EXPECT_TRUE(track.frames[k].ok);
     EXPECT_NEAR(track.frames[k].values[1], r.truth[k].opening_px, 1.0);
   }
+  // Read as live, the summary gives the work a frame took against the frame interval.
+  const fs::path said = dir.path() / "said.txt";
+  const std::string live = std::string(DVM_BIN_DIR) + "/dvm track - --live -o " + csv.string() + " --roi " + roi +
+                           " < " + y4m.string() + " 2>" + said.string();
+  ASSERT_EQ(std::system(live.c_str()), 0) << live;
+  const std::string summary = io::ReadFile(said.string());
+  EXPECT_NE(summary.find("(live); tracking work "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("a fitted frame's at most "), std::string::npos) << summary;
   const std::string bad = std::string(DVM_BIN_DIR) + "/dvm track - -o " + csv.string() +
                           " --roi 1,2,3 < /dev/null 2>/dev/null";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);  // usage error
