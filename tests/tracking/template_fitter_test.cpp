@@ -112,24 +112,38 @@ TEST(TemplateFitter, TeethUnderADarkUpperLipAreInsideTheMouth) {
   EXPECT_NEAR(fit.measures.upper_px, m.upper_px, 1.0);
 }
 
+// An 80 px mouth 10 px open on a 192×144 frame (drawn with `options`), fitted from scratch,
+// and the colours learned from that fit.
+struct FittedFrame {
+  DrawnMouth mouth;
+  cv::Mat frame;
+  FitResult fit;
+  LipColourModel colours;
+};
+
+FittedFrame FitEightyPixelMouth(const DrawOptions& options, cv::RNG* rng) {
+  FittedFrame f;
+  f.mouth = Mouth(80, 10.0);
+  f.frame = DrawMouthFrame(f.mouth, options, cv::Size(192, 144), rng);
+  f.fit = FitFromScratch(f.frame, f.mouth);
+  f.colours.Learn(TemplateFitter::SampleColours(f.frame, f.fit.lips), 1.0);
+  return f;
+}
+
 TEST(TemplateFitter, SkinWithoutLipsGivesLowConfidence) {
-  const DrawnMouth m = Mouth(80, 10.0);
   DrawOptions options;
   cv::RNG rng(3);
-  const cv::Mat frame = DrawMouthFrame(m, options, cv::Size(192, 144), &rng);
-  const FitResult fit = FitFromScratch(frame, m);
-  ASSERT_GT(fit.confidence, 0.7);
+  const FittedFrame f = FitEightyPixelMouth(options, &rng);
+  ASSERT_GT(f.fit.confidence, 0.7);
   // The same template and colours on a frame where the mouth moved away.
-  DrawnMouth moved = m;
+  DrawnMouth moved = f.mouth;
   moved.centre_y_px += 45.0;
   const cv::Mat empty = DrawMouthFrame(moved, options, cv::Size(192, 200), &rng);
-  LipColourModel colours;
-  colours.Learn(TemplateFitter::SampleColours(frame, fit.lips), 1.0);
   FitOptions no_passes;
   no_passes.max_passes = 1;
-  LipTemplate high = fit.lips;
+  LipTemplate high = f.fit.lips;
   high.centre_y_px -= 40.0;
-  const FitResult lost = TemplateFitter(no_passes).Fit(empty, colours, high, &high);
+  const FitResult lost = TemplateFitter(no_passes).Fit(empty, f.colours, high, &high);
   EXPECT_LT(lost.confidence, 0.3);
 }
 
@@ -137,20 +151,16 @@ TEST(TemplateFitter, SkinWithoutLipsGivesLowConfidence) {
 // search's coarse patch and given no confidence; it is not measured again at the frame's
 // resolution, which asked for a patch of 10⁸ pixels and ran out of memory.
 TEST(TemplateFitter, ATemplateLargerThanTheFrameGivesNoConfidence) {
-  const DrawnMouth m = Mouth(80, 10.0);
   DrawOptions options;
   cv::RNG rng(5);
-  const cv::Mat frame = DrawMouthFrame(m, options, cv::Size(192, 144), &rng);
-  const FitResult fit = FitFromScratch(frame, m);
-  LipColourModel colours;
-  colours.Learn(TemplateFitter::SampleColours(frame, fit.lips), 1.0);
+  const FittedFrame f = FitEightyPixelMouth(options, &rng);
   // All lip: the search finds no edge to shrink the template to.
-  const cv::Mat lips_only(frame.size(), CV_8UC3, cv::Scalar(options.lip[0], options.lip[1], options.lip[2]));
-  LipTemplate huge = fit.lips;
+  const cv::Mat lips_only(f.frame.size(), CV_8UC3, cv::Scalar(options.lip[0], options.lip[1], options.lip[2]));
+  LipTemplate huge = f.fit.lips;
   huge.half_width_px = 5000.0;
   huge.outer_upper_px = 5000.0;
   huge.outer_lower_px = 8000.0;
-  const FitResult lost = TemplateFitter().Fit(lips_only, colours, huge, nullptr);
+  const FitResult lost = TemplateFitter().Fit(lips_only, f.colours, huge, nullptr);
   EXPECT_EQ(lost.confidence, 0.0);
 }
 
