@@ -359,6 +359,67 @@ double ScoreIntegral(const Patch& patch, int column, double r0, double r1, doubl
   return sum + 0.5 * (last_v + at(r1)) * (r1 - last_r);
 }
 
+// The columns' mouth mass for RefineCorner read by unmixing colours (see there): for each
+// column from 6 px beyond `corner` to `reach` inside it, in RefineCorner's order, the sum
+// over the band's whole rows of p clamped to [0, 1.25], the fitted interior counting 1.
+// Empty when the tip's lip colour or the skin beyond cannot be read, or differ by less than
+// 10 grey levels.
+std::vector<double> UnmixedMass(const Patch& patch, const Geometry& g, cv::Point2d corner, double side,
+                                double reach, double above, double below) {
+  const double tilt = g.sin_a / g.cos_a;
+  auto band = [&](int i, int* j0, int* j1) {
+    const double line = corner.y + (patch.U(i) - corner.x) * tilt;
+    *j0 = std::max(0, static_cast<int>(std::ceil(patch.Row(line - above))));
+    *j1 = std::min(patch.rows - 1, static_cast<int>(std::floor(patch.Row(line + below))));
+  };
+  auto colour = [&](int i, int j) {
+    const cv::Vec3b c = patch.bgr.at<cv::Vec3b>(j, i);
+    return cv::Vec3d(c[0], c[1], c[2]);
+  };
+  constexpr double kLipScore = 0.8, kLipColumnsPx = 2.0, kSkinFromPx = 3.5;
+  cv::Vec3d skin(0, 0, 0), lip(0, 0, 0);
+  int skin_n = 0, lip_n = 0;
+  for (int i = 0; i < patch.cols; ++i) {
+    const double d = side * (corner.x - patch.U(i));
+    int j0, j1;
+    band(i, &j0, &j1);
+    if (d >= -6.0 && d <= -kSkinFromPx) {
+      for (int j = j0; j <= j1; ++j, ++skin_n) skin += colour(i, j);
+    } else if (d >= reach - kLipColumnsPx && d <= reach) {
+      for (int j = j0; j <= j1; ++j) {
+        if (patch.s[static_cast<size_t>(i) * patch.rows + j] < kLipScore) continue;
+        lip += colour(i, j);
+        ++lip_n;
+      }
+    }
+  }
+  if (skin_n < 4 || lip_n < 3) return {};
+  skin /= skin_n;
+  lip /= lip_n;
+  const cv::Vec3d axis = lip - skin;
+  const double length2 = axis.dot(axis);
+  if (length2 < 100.0) return {};
+  std::vector<double> mass;
+  for (int i = 0; i < patch.cols; ++i) {
+    const double u = patch.U(i);
+    const double d = side * (corner.x - u);
+    if (d < -6.0 || d > reach) continue;
+    const double line = corner.y + (u - corner.x) * tilt;
+    const double r0 = patch.Row(line - above), r1 = patch.Row(line + below);
+    const double r_iu = std::clamp(patch.Row(ColumnV(g, Curve::kInnerUpper, u, nullptr)), r0, r1);
+    const double r_il = std::clamp(patch.Row(ColumnV(g, Curve::kInnerLower, u, nullptr)), r0, r1);
+    int j0, j1;
+    band(i, &j0, &j1);
+    double sum = 0.0;
+    for (int j = j0; j <= j1; ++j) {
+      const bool interior = r_il > r_iu && j >= r_iu && j <= r_il;
+      sum += interior ? 1.0 : std::clamp((colour(i, j) - skin).dot(axis) / length2, 0.0, 1.25);
+    }
+    mass.push_back(sum * patch.step);
+  }
+  return mass;
+}
+
 // A corner re-measured from the columns near it alone. Each column's "mouth mass" (the
 // integral of (s + 1)/2, s clamped to [−1, 1], over a fixed band about the corner line:
 // the mouth's thickness in px there, lips and interior alike) is preserved by blur and by
@@ -379,7 +440,16 @@ double ScoreIntegral(const Patch& patch, int column, double r0, double r1, doubl
 // that level, and counted, it read as more round end (ellipses 0.15–0.65 px wider); nor for
 // mouths under 60 px, where the tips' reach is averaged over the track and the fragile
 // thin upper lips of 40 px mouths moved with it.
-cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
+//
+// The tip is also fitted a second time with each column's mass read by unmixing colours:
+// each pixel as a mixture of the tip's own lip colour (the band's pixels scoring at least
+// 0.8 in the innermost 2 px of the window) and the skin beyond the corner (3.5 to 6 px out),
+// p = (c − S)·(L − S)/|L − S|². Colour stays a mixture under blur and chroma subsampling
+// (as RefineGapEdge uses), and luma carries the mixture where H.264's halved chroma has
+// lost it: the last 1.5–2 px of small lips (40 px on the photo face), which the scores,
+// weighted towards hue, call skin. How much further out that tip lies is returned apart
+// (see TemplateFitter::Fit, which adds it to the reported width only).
+CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
   constexpr double kTipReachPx = 0.5, kTipReachShare = 0.02;
   const double tilt = g.sin_a / g.cos_a;
   const cv::Point2d corner(g.du + side * g.half * g.cos_a, g.dv + side * g.half * g.sin_a);
@@ -458,7 +528,8 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
     }
     coverage.push_back(std::move(cover));
   }
-  if (d0.size() < 6) return corner;
+  if (d0.size() < 6) return {corner};
+  const std::vector<double> unmixed = UnmixedMass(patch, g, corner, side, reach, above, below);
   // The thickness profile is linear in slope and baseline: for given tip, roundness, blur
   // and bend those two are solved in closed form, and only the four shape numbers are
   // searched: tip and roundness first on a coarse grid (a pointed tip moved outwards is a
@@ -473,85 +544,91 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
     tap_sum += tap_w[t];
   }
   const size_t n = d0.size();
-  double mass_mean = 0.0;
-  for (double m : mass) mass_mean += m;
-  mass_mean /= static_cast<double>(n);
-  std::vector<double> model(n);
-  auto energy = [&](const Params& p) {
-    double model_mean = 0.0;
-    for (size_t k = 0; k < n; ++k) {
-      double value = 0.0;
-      for (int t = 0; t < kTaps; ++t) {
-        const double d = std::max(0.0, d0[k] + p[kTip] + tap_z[t] * p[kSigma]);
-        value += tap_w[t] * ((1.0 - p[kRound]) * d * (1.0 - p[kBend] * d / reach) +
-                             p[kRound] * std::sqrt(d * reach));
+  // The tip model fitted to one profile of column masses (mass or unmixed).
+  auto fit_tip = [&](const std::vector<double>& profile) {
+    double mass_mean = 0.0;
+    for (double m : profile) mass_mean += m;
+    mass_mean /= static_cast<double>(n);
+    std::vector<double> model(n);
+    auto energy = [&](const Params& p) {
+      double model_mean = 0.0;
+      for (size_t k = 0; k < n; ++k) {
+        double value = 0.0;
+        for (int t = 0; t < kTaps; ++t) {
+          const double d = std::max(0.0, d0[k] + p[kTip] + tap_z[t] * p[kSigma]);
+          value += tap_w[t] * ((1.0 - p[kRound]) * d * (1.0 - p[kBend] * d / reach) +
+                               p[kRound] * std::sqrt(d * reach));
+        }
+        model[k] = value / tap_sum;
+        model_mean += model[k];
       }
-      model[k] = value / tap_sum;
-      model_mean += model[k];
+      model_mean /= static_cast<double>(n);
+      double sxy = 0.0, sxx = 0.0;
+      for (size_t k = 0; k < n; ++k) {
+        sxy += (model[k] - model_mean) * (profile[k] - mass_mean);
+        sxx += (model[k] - model_mean) * (model[k] - model_mean);
+      }
+      const double slope = std::max(0.02, sxx > 1e-12 ? sxy / sxx : 0.02);
+      const double base = std::clamp(mass_mean - slope * model_mean, -2.0, 2.0);
+      double error = 0.0;
+      for (size_t k = 0; k < n; ++k) {
+        const double residual = profile[k] - base - slope * model[k];
+        error += residual * residual;
+      }
+      return -error;
+    };
+    Bounds bounds;
+    bounds.lo.fill(0.0);
+    bounds.hi.fill(0.0);
+    bounds.lo[kTip] = -0.15 * g.half - 1.0;
+    // Outwards, no further than blur and chroma subsampling can hide a pointed tip beyond
+    // where the template's lip colour ends: on renders the tip lies on average 0.3 px beyond
+    // it at 40 px, 0.5 at 100 and 1.1 at 160. A real mouth's lips end bluntly where they
+    // meet, and the shading of the skin fold beyond looks like more tip: unbounded, the fit
+    // went 2–3 px out at each GRID corner.
+    bounds.hi[kTip] = kTipReachPx + kTipReachShare * g.half;
+    {
+      // Roundness is read near what the whole contour says (the template's corner
+      // bluntness, which a round-ended mouth raises to about 0.3 and a pointed one leaves
+      // near 0): at the tip alone a round end and a pointed one further out look alike.
+      const double expected = std::clamp(3.0 * g.blunt, 0.0, 1.0);
+      bounds.lo[kRound] = std::max(0.0, expected - 0.15);
+      bounds.hi[kRound] = std::min(1.0, expected + 0.15);
     }
-    model_mean /= static_cast<double>(n);
-    double sxy = 0.0, sxx = 0.0;
-    for (size_t k = 0; k < n; ++k) {
-      sxy += (model[k] - model_mean) * (mass[k] - mass_mean);
-      sxx += (model[k] - model_mean) * (model[k] - model_mean);
+    // The blur across the tip is held near a typical camera's (lens, sensor, resampling
+    // and the column's own width): left free, it trades off against roundness and tip
+    // position, and a pointed corner then reads as a rounder one further in.
+    constexpr double kTipBlur = 0.8;
+    bounds.lo[kSigma] = 0.7;
+    bounds.hi[kSigma] = 0.9;
+    bounds.lo[kBend] = -0.5;
+    bounds.hi[kBend] = 0.5;
+    Params x{};
+    double best = kNegInf;
+    for (double tip = std::max(bounds.lo[kTip], -4.0); tip <= std::min(bounds.hi[kTip], 4.0); tip += 0.5) {
+      for (double round : {bounds.lo[kRound], 0.5 * (bounds.lo[kRound] + bounds.hi[kRound]), bounds.hi[kRound]}) {
+        Params p{};
+        p[kTip] = tip;
+        p[kRound] = round;
+        p[kSigma] = kTipBlur;
+        const double e = energy(p);
+        if (e > best) {
+          best = e;
+          x = p;
+        }
+      }
     }
-    const double slope = std::max(0.02, sxx > 1e-12 ? sxy / sxx : 0.02);
-    const double base = std::clamp(mass_mean - slope * model_mean, -2.0, 2.0);
-    double error = 0.0;
-    for (size_t k = 0; k < n; ++k) {
-      const double residual = mass[k] - base - slope * model[k];
-      error += residual * residual;
-    }
-    return -error;
+    Params first{}, least{};
+    first[kTip] = 0.25;
+    first[kRound] = 0.15;
+    first[kSigma] = 0.1;
+    first[kBend] = 0.1;
+    least[kTip] = least[kRound] = least[kSigma] = least[kBend] = 0.005;
+    CoordinateSearch(energy, bounds, {kTip, kRound, kSigma, kBend}, first, least, 400, &x);
+    return x;
   };
-  Bounds bounds;
-  bounds.lo.fill(0.0);
-  bounds.hi.fill(0.0);
-  bounds.lo[kTip] = -0.15 * g.half - 1.0;
-  // Outwards, no further than blur and chroma subsampling can hide a pointed tip beyond
-  // where the template's lip colour ends: on renders the tip lies on average 0.3 px beyond
-  // it at 40 px, 0.5 at 100 and 1.1 at 160. A real mouth's lips end bluntly where they
-  // meet, and the shading of the skin fold beyond looks like more tip: unbounded, the fit
-  // went 2–3 px out at each GRID corner.
-  bounds.hi[kTip] = kTipReachPx + kTipReachShare * g.half;
-  {
-    // Roundness is read near what the whole contour says (the template's corner
-    // bluntness, which a round-ended mouth raises to about 0.3 and a pointed one leaves
-    // near 0): at the tip alone a round end and a pointed one further out look alike.
-    const double expected = std::clamp(3.0 * g.blunt, 0.0, 1.0);
-    bounds.lo[kRound] = std::max(0.0, expected - 0.15);
-    bounds.hi[kRound] = std::min(1.0, expected + 0.15);
-  }
-  // The blur across the tip is held near a typical camera's (lens, sensor, resampling
-  // and the column's own width): left free, it trades off against roundness and tip
-  // position, and a pointed corner then reads as a rounder one further in.
-  constexpr double kTipBlur = 0.8;
-  bounds.lo[kSigma] = 0.7;
-  bounds.hi[kSigma] = 0.9;
-  bounds.lo[kBend] = -0.5;
-  bounds.hi[kBend] = 0.5;
-  Params x{};
-  double best = kNegInf;
-  for (double tip = std::max(bounds.lo[kTip], -4.0); tip <= std::min(bounds.hi[kTip], 4.0); tip += 0.5) {
-    for (double round : {bounds.lo[kRound], 0.5 * (bounds.lo[kRound] + bounds.hi[kRound]), bounds.hi[kRound]}) {
-      Params p{};
-      p[kTip] = tip;
-      p[kRound] = round;
-      p[kSigma] = kTipBlur;
-      const double e = energy(p);
-      if (e > best) {
-        best = e;
-        x = p;
-      }
-    }
-  }
-  Params first{}, least{};
-  first[kTip] = 0.25;
-  first[kRound] = 0.15;
-  first[kSigma] = 0.1;
-  first[kBend] = 0.1;
-  least[kTip] = least[kRound] = least[kSigma] = least[kBend] = 0.005;
-  CoordinateSearch(energy, bounds, {kTip, kRound, kSigma, kBend}, first, least, 400, &x);
+  const Params x = fit_tip(mass);
+  const double unmixed_extra = unmixed.empty() ? 0.0 : fit_tip(unmixed)[kTip] - x[kTip];
   // Positive kTip moves the tip outwards (d is measured inwards from the old tip).
   const double u = corner.x + side * x[kTip];
   const double on_line = corner.y + (u - corner.x) * tilt;
@@ -606,7 +683,7 @@ cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side) {
     const double intercept = (sxx * sy - sx * sxy) / det;
     v = on_line + std::clamp(intercept, -2.0, 2.0);
   }
-  return {u, v};
+  return {{u, v}, unmixed_extra};
 }
 
 // The interior's dark (or bright) mass across the gap at the centre, in px: for a thin gap

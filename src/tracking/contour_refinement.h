@@ -22,9 +22,15 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
 // when the gap or the pixels are too few to fit. See contour_refinement.cpp.
 bool FitNarrowGap(const Patch& patch, const Geometry& g, double* upper_shift_px, double* lower_shift_px);
 
-// A corner re-measured from the columns near it alone (side = +1 right, −1 left): the tip
-// in the patch frame (u, v). See contour_refinement.cpp for the thickness model.
-cv::Point2d RefineCorner(const Patch& patch, const Geometry& g, double side);
+// A corner re-measured from the columns near it alone (side = +1 right, −1 left). See
+// contour_refinement.cpp for the thickness model.
+struct CornerTip {
+  cv::Point2d tip;  // in the patch frame (u, v), from the lip/skin scores
+  // How much further out (px along the corner line) the tip lies when the columns are read
+  // as mixtures of the tip's own lip colour and the skin beyond it (0 when they cannot be).
+  double unmixed_extra_px = 0.0;
+};
+CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side);
 
 // What the central columns show of a gap too thin for the template's contours.
 struct ThinGap {

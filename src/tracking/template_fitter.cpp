@@ -443,10 +443,11 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
   }
   // Corners, then midpoint heights, each from the columns near it alone.
   const LipTemplate untipped = current;
+  double unmixed_extra_px = 0.0;  // see below
   if (options_.corner_tips) {
     const Geometry before = FromParams(x);
-    cv::Point2d left = RefineCorner(patch, before, -1.0);
-    cv::Point2d right = RefineCorner(patch, before, 1.0);
+    const CornerTip left_tip = RefineCorner(patch, before, -1.0), right_tip = RefineCorner(patch, before, 1.0);
+    cv::Point2d left = left_tip.tip, right = right_tip.tip;
     const double left_corner = before.du - before.half * before.cos_a;
     const double right_corner = before.du + before.half * before.cos_a;
     result.tip_reach_px = std::array<double, 2>{left_corner - left.x, right.x - right_corner};
@@ -455,6 +456,7 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
       right.x = right_corner + (*hints.tip_reach_px)[1];
     }
     if (right.x - left.x > 4.0) {
+      unmixed_extra_px = left_tip.unmixed_extra_px + right_tip.unmixed_extra_px;
       x[kLeftU] = left.x;
       x[kLeftV] = left.y;
       x[kRightU] = right.x;
@@ -540,6 +542,12 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     result.next.inner_lower_px = current.inner_lower_px + drop;
   }
   result.measures = Measure(current);
+  // The width reported reaches the tips that unmixing colours finds (see RefineCorner); the
+  // template, the heights measured about its corner line and the next frame's start keep
+  // the scores' tips. Fed back into the fit as well, they read the photo face's 40 px
+  // mouths as well, but a 40 px mouth's thin upper lip over teeth at noise 5 then collapsed
+  // onto the teeth (bench_tracking's case: opening MAE 0.44 → 0.53 px, over its target).
+  result.measures.width_px += unmixed_extra_px;
   result.confidence = InsideFrame(bgr, current) ? Confidence(patch, g) : 0.0;
   return result;
 }

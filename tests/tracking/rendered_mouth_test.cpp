@@ -480,6 +480,47 @@ TEST_F(RenderedPhotoFace, FastOpeningFortyPixelMouthTakesInItsCavity) {
   EXPECT_EQ(wide_open, 3);
 }
 
+// GRID's size on the photo face, as bench_tracking renders it (its drawn-mouth sequence in
+// MW0 units, still), eight speakers: the lips' last 1.5–2 px towards each corner show only
+// in luma once H.264 has halved the chroma, and read by the lip/skin scores alone the width
+// came out 0.7–2.0 px narrow on these speakers, 1.35 px MAE on average. Unmixing colours at
+// the tips (RefineCorner) reads them: 0.71–1.48, 0.90 on average (over speakers 11–26:
+// 1.42 → 0.92, four still above 1 px).
+TEST_F(RenderedPhotoFace, FortyPixelMouthsMeetTheWidthTarget) {
+  double pooled = 0.0;
+  constexpr unsigned kFirst = 11, kLast = 18;
+  for (unsigned seed = kFirst; seed <= kLast; ++seed) {
+    render::SceneOptions scene = PhotoScene(0.6);
+    scene.mouth_width_px = 40.0;
+    scene.seed = seed;
+    scene.speaker_seed = seed + 100;
+    render::FaceScene face(scene);
+    std::vector<double> widths;
+    std::vector<cv::Mat> frames;
+    media::VideoFrame frame;
+    for (const testing::DrawnMouth& m : testing::MouthSequence(150, 1.0, cv::Point2d(0, 0), seed)) {
+      const render::MouthParametersMw shape{m.width_px, m.opening_px, m.upper_px, m.lower_px};
+      widths.push_back(face.Render(40.0 * static_cast<double>(frames.size()), shape, &frame).shape_px.width_px);
+      frames.push_back(Image(frame).clone());
+    }
+    testing::ScratchDir dir;
+    TrackVideoOptions options;
+    options.input = (dir.path() / "a.mp4").string();
+    testing::WriteVideo(options.input, frames, 23);
+    const TrackVideoResult result = TrackVideo(options);
+    ASSERT_EQ(result.track.frames.size(), widths.size());
+    double error_sum = 0.0;
+    for (size_t k = 0; k < widths.size(); ++k) {
+      ASSERT_TRUE(result.track.frames[k].ok) << "speaker " << seed << ", frame " << k;
+      error_sum += std::abs(result.track.frames[k].values[0] - widths[k]);
+    }
+    const double mae = error_sum / static_cast<double>(widths.size());
+    EXPECT_LE(mae, 1.6) << "speaker " << seed;
+    pooled += mae / (kLast - kFirst + 1);
+  }
+  EXPECT_LE(pooled, 1.0);
+}
+
 // The photo face speaking "a a a", 40 frames, with `hide` deciding which frames have their
 // eyes (everything above half-way from the nose's tip to the mouth) or their mouth covered.
 struct CoveredClip {
