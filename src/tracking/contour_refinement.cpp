@@ -359,19 +359,44 @@ double ScoreIntegral(const Patch& patch, int column, double r0, double r1, doubl
   return sum + 0.5 * (last_v + at(r1)) * (r1 - last_r);
 }
 
-// The columns' mouth mass for RefineCorner read by unmixing colours (see there): for each
-// column from 6 px beyond `corner` to `reach` inside it, in RefineCorner's order, the sum
-// over the band's whole rows of p clamped to [0, 1.25], the fitted interior counting 1.
-// Empty when the tip's lip colour or the skin beyond cannot be read, or differ by less than
-// 10 grey levels.
-std::vector<double> UnmixedMass(const Patch& patch, const Geometry& g, cv::Point2d corner, double side,
-                                double reach, double above, double below) {
+// One column of a corner's window (RefineCorner): its index, its distance inside the corner
+// (negative beyond it), and in its rows the corner line, the band about it and the fitted
+// interior (clamped to the band).
+struct TipColumn {
+  int i = 0;
+  double d = 0.0, line = 0.0, r0 = 0.0, r1 = 0.0, r_iu = 0.0, r_il = 0.0;
+  int first_row() const { return std::max(0, static_cast<int>(std::ceil(r0))); }
+  int last_row(const Patch& patch) const { return std::min(patch.rows - 1, static_cast<int>(std::floor(r1))); }
+};
+
+// The columns from 6 px beyond `corner` to `reach` inside it, the band `above` and `below`
+// the corner line.
+std::vector<TipColumn> TipWindow(const Patch& patch, const Geometry& g, cv::Point2d corner, double side,
+                                 double reach, double above, double below) {
   const double tilt = g.sin_a / g.cos_a;
-  auto band = [&](int i, int* j0, int* j1) {
-    const double line = corner.y + (patch.U(i) - corner.x) * tilt;
-    *j0 = std::max(0, static_cast<int>(std::ceil(patch.Row(line - above))));
-    *j1 = std::min(patch.rows - 1, static_cast<int>(std::floor(patch.Row(line + below))));
-  };
+  std::vector<TipColumn> window;
+  for (int i = 0; i < patch.cols; ++i) {
+    const double u = patch.U(i);
+    TipColumn c;
+    c.i = i;
+    c.d = side * (corner.x - u);
+    if (c.d < -6.0 || c.d > reach) continue;
+    const double line = corner.y + (u - corner.x) * tilt;
+    c.line = patch.Row(line);
+    c.r0 = patch.Row(line - above);
+    c.r1 = patch.Row(line + below);
+    c.r_iu = std::clamp(patch.Row(ColumnV(g, Curve::kInnerUpper, u, nullptr)), c.r0, c.r1);
+    c.r_il = std::clamp(patch.Row(ColumnV(g, Curve::kInnerLower, u, nullptr)), c.r0, c.r1);
+    window.push_back(c);
+  }
+  return window;
+}
+
+// The window's columns' mouth mass read by unmixing colours (see RefineCorner): the sum over
+// each band's whole rows of p clamped to [0, 1.25], the fitted interior counting 1. Empty
+// when the tip's lip colour or the skin beyond cannot be read, or differ by less than 10
+// grey levels.
+std::vector<double> UnmixedMass(const Patch& patch, const std::vector<TipColumn>& window, double reach) {
   auto colour = [&](int i, int j) {
     const cv::Vec3b c = patch.bgr.at<cv::Vec3b>(j, i);
     return cv::Vec3d(c[0], c[1], c[2]);
@@ -379,16 +404,13 @@ std::vector<double> UnmixedMass(const Patch& patch, const Geometry& g, cv::Point
   constexpr double kLipScore = 0.8, kLipColumnsPx = 2.0, kSkinFromPx = 3.5;
   cv::Vec3d skin(0, 0, 0), lip(0, 0, 0);
   int skin_n = 0, lip_n = 0;
-  for (int i = 0; i < patch.cols; ++i) {
-    const double d = side * (corner.x - patch.U(i));
-    int j0, j1;
-    band(i, &j0, &j1);
-    if (d >= -6.0 && d <= -kSkinFromPx) {
-      for (int j = j0; j <= j1; ++j, ++skin_n) skin += colour(i, j);
-    } else if (d >= reach - kLipColumnsPx && d <= reach) {
-      for (int j = j0; j <= j1; ++j) {
-        if (patch.s[static_cast<size_t>(i) * patch.rows + j] < kLipScore) continue;
-        lip += colour(i, j);
+  for (const TipColumn& c : window) {
+    if (c.d <= -kSkinFromPx) {
+      for (int j = c.first_row(); j <= c.last_row(patch); ++j, ++skin_n) skin += colour(c.i, j);
+    } else if (c.d >= reach - kLipColumnsPx) {
+      for (int j = c.first_row(); j <= c.last_row(patch); ++j) {
+        if (patch.s[static_cast<size_t>(c.i) * patch.rows + j] < kLipScore) continue;
+        lip += colour(c.i, j);
         ++lip_n;
       }
     }
@@ -400,20 +422,11 @@ std::vector<double> UnmixedMass(const Patch& patch, const Geometry& g, cv::Point
   const double length2 = axis.dot(axis);
   if (length2 < 100.0) return {};
   std::vector<double> mass;
-  for (int i = 0; i < patch.cols; ++i) {
-    const double u = patch.U(i);
-    const double d = side * (corner.x - u);
-    if (d < -6.0 || d > reach) continue;
-    const double line = corner.y + (u - corner.x) * tilt;
-    const double r0 = patch.Row(line - above), r1 = patch.Row(line + below);
-    const double r_iu = std::clamp(patch.Row(ColumnV(g, Curve::kInnerUpper, u, nullptr)), r0, r1);
-    const double r_il = std::clamp(patch.Row(ColumnV(g, Curve::kInnerLower, u, nullptr)), r0, r1);
-    int j0, j1;
-    band(i, &j0, &j1);
+  for (const TipColumn& c : window) {
     double sum = 0.0;
-    for (int j = j0; j <= j1; ++j) {
-      const bool interior = r_il > r_iu && j >= r_iu && j <= r_il;
-      sum += interior ? 1.0 : std::clamp((colour(i, j) - skin).dot(axis) / length2, 0.0, 1.25);
+    for (int j = c.first_row(); j <= c.last_row(patch); ++j) {
+      const bool interior = c.r_il > c.r_iu && j >= c.r_iu && j <= c.r_il;
+      sum += interior ? 1.0 : std::clamp((colour(c.i, j) - skin).dot(axis) / length2, 0.0, 1.25);
     }
     mass.push_back(sum * patch.step);
   }
@@ -461,6 +474,7 @@ CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
   const double bottom_in = ColumnV(g, Curve::kLower, inner_u, nullptr);
   const double line_in = corner.y - side * reach * g.sin_a;
   const double above = line_in - top_in + 3.0, below = bottom_in - line_in + 3.0;
+  const std::vector<TipColumn> window = TipWindow(patch, g, corner, side, reach, above, below);
   // The score from which mass is counted (see above): −1, or for a pointed tip of a mouth
   // from 60 px (fully from 100 px) kSkinMargin above the skin's level beyond it, not below
   // the fold (what lies within the margin is noise and the codec's halo: counted from the
@@ -473,16 +487,10 @@ CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
   if (pointed > 0.0) {
     double sum = 0.0;
     int count = 0;
-    for (int i = 0; i < patch.cols; ++i) {
-      const double u = patch.U(i);
-      const double d = side * (corner.x - u);
-      if (d < -6.0 || d > -kSkinFromPx) continue;
-      const double line = corner.y + (u - corner.x) * tilt;
-      const int j0 = std::max(0, static_cast<int>(std::ceil(patch.Row(line - above))));
-      const int j1 = std::min(patch.rows - 1, static_cast<int>(std::floor(patch.Row(line + below))));
-      const size_t base = static_cast<size_t>(i) * patch.rows;
-      for (int j = j0; j <= j1; ++j) sum += patch.s[base + j];
-      count += std::max(0, j1 - j0 + 1);
+    for (const TipColumn& c : window) {
+      if (c.d > -kSkinFromPx) continue;
+      const size_t base = static_cast<size_t>(c.i) * patch.rows;
+      for (int j = c.first_row(); j <= c.last_row(patch); ++j, ++count) sum += patch.s[base + j];
     }
     if (count > 0) {
       const double skin = std::clamp(sum / count + kSkinMargin, kLowestSkin, -1.0);
@@ -501,35 +509,27 @@ CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
   std::vector<std::vector<double>> coverage;  // per column: mouth cover (0 to 1) per row
   const int band_above = static_cast<int>(std::ceil(above / patch.step));
   const int band_rows = band_above + static_cast<int>(std::ceil(below / patch.step)) + 1;
-  for (int i = 0; i < patch.cols; ++i) {
-    const double u = patch.U(i);
-    const double d = side * (corner.x - u);
-    if (d < -6.0 || d > reach) continue;
-    const double line = corner.y + (u - corner.x) * tilt;
-    const double r0 = patch.Row(line - above), r1 = patch.Row(line + below);
-    double integral = integral_from_floor(i, r0, r1), plain = plain_integral(i, r0, r1);
+  for (const TipColumn& c : window) {
+    double integral = integral_from_floor(c.i, c.r0, c.r1), plain = plain_integral(c.i, c.r0, c.r1);
     // The fitted interior counts as mouth whatever its colour (teeth, dark, and the grey
     // where they meet).
-    const double r_iu = std::clamp(patch.Row(ColumnV(g, Curve::kInnerUpper, u, nullptr)), r0, r1);
-    const double r_il = std::clamp(patch.Row(ColumnV(g, Curve::kInnerLower, u, nullptr)), r0, r1);
-    if (r_il > r_iu) {
-      integral += (r_il - r_iu) - integral_from_floor(i, r_iu, r_il);
-      plain += (r_il - r_iu) - plain_integral(i, r_iu, r_il);
+    if (c.r_il > c.r_iu) {
+      integral += (c.r_il - c.r_iu) - integral_from_floor(c.i, c.r_iu, c.r_il);
+      plain += (c.r_il - c.r_iu) - plain_integral(c.i, c.r_iu, c.r_il);
     }
-    d0.push_back(d);
-    mass.push_back(0.5 * (integral + (r1 - r0)) * patch.step);
-    plain_mass.push_back(0.5 * (plain + (r1 - r0)) * patch.step);
+    d0.push_back(c.d);
+    mass.push_back(0.5 * (integral + (c.r1 - c.r0)) * patch.step);
+    plain_mass.push_back(0.5 * (plain + (c.r1 - c.r0)) * patch.step);
     // The column's mouth cover, row by row from the corner line (for the tip's v).
-    const double r_line = patch.Row(line);
     std::vector<double> cover(band_rows);
     for (int t = 0; t < band_rows; ++t) {
-      const double r = r_line + (t - band_above);
-      cover[t] = (r >= r_iu && r <= r_il) ? 1.0 : 0.5 * (Sample(patch.m, patch.rows, i, r) + 1.0);
+      const double r = c.line + (t - band_above);
+      cover[t] = (r >= c.r_iu && r <= c.r_il) ? 1.0 : 0.5 * (Sample(patch.m, patch.rows, c.i, r) + 1.0);
     }
     coverage.push_back(std::move(cover));
   }
   if (d0.size() < 6) return {corner};
-  const std::vector<double> unmixed = UnmixedMass(patch, g, corner, side, reach, above, below);
+  const std::vector<double> unmixed = UnmixedMass(patch, window, reach);
   // The thickness profile is linear in slope and baseline: for given tip, roundness, blur
   // and bend those two are solved in closed form, and only the four shape numbers are
   // searched: tip and roundness first on a coarse grid (a pointed tip moved outwards is a

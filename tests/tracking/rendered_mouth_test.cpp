@@ -55,6 +55,17 @@ TrackerOptions AroundTheMouth(const render::FrameTruth& truth, double mw0) {
 
 cv::Mat Image(media::VideoFrame& frame) { return cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()); }
 
+// `frames` through H.264 (CRF 23) and `dvm track` as a user runs it (the face found by the
+// cascade), with `hold_bytes` for the frames held while the mouth is not found (0: the default).
+TrackVideoResult TrackThroughH264(const std::vector<cv::Mat>& frames, size_t hold_bytes = 0) {
+  testing::ScratchDir dir;
+  TrackVideoOptions options;
+  options.input = (dir.path() / "clip.mp4").string();
+  testing::WriteVideo(options.input, frames, 23);
+  if (hold_bytes > 0) options.hold_bytes = hold_bytes;
+  return TrackVideo(options);
+}
+
 // The photo face at 320×240 around a 60 px mouth, noise of 2 grey levels: the sample
 // corpus' framing (dvm render-corpus --face … --mouth-width-px 60 --noise 2).
 render::SceneOptions PhotoScene(double blur_sigma_px) {
@@ -461,11 +472,7 @@ TEST_F(RenderedPhotoFace, FastOpeningFortyPixelMouthTakesInItsCavity) {
     truths.push_back(face.Render(40.0 * k, shapes[k], &frame));
     frames.push_back(Image(frame).clone());
   }
-  testing::ScratchDir dir;
-  TrackVideoOptions options;
-  options.input = (dir.path() / "a.mp4").string();
-  testing::WriteVideo(options.input, frames, 23);
-  const TrackVideoResult result = TrackVideo(options);
+  const TrackVideoResult result = TrackThroughH264(frames);
   ASSERT_EQ(result.track.frames.size(), truths.size());
   int wide_open = 0;
   for (size_t k = 0; k < truths.size(); ++k) {
@@ -503,11 +510,7 @@ TEST_F(RenderedPhotoFace, FortyPixelMouthsMeetTheWidthTarget) {
       widths.push_back(face.Render(40.0 * static_cast<double>(frames.size()), shape, &frame).shape_px.width_px);
       frames.push_back(Image(frame).clone());
     }
-    testing::ScratchDir dir;
-    TrackVideoOptions options;
-    options.input = (dir.path() / "a.mp4").string();
-    testing::WriteVideo(options.input, frames, 23);
-    const TrackVideoResult result = TrackVideo(options);
+    const TrackVideoResult result = TrackThroughH264(frames);
     ASSERT_EQ(result.track.frames.size(), widths.size());
     double error_sum = 0.0;
     for (size_t k = 0; k < widths.size(); ++k) {
@@ -546,12 +549,7 @@ CoveredClip TrackCovered(const std::function<Cover(int)>& hide, size_t hold_fram
     }
     frames.push_back(image);
   }
-  testing::ScratchDir dir;
-  TrackVideoOptions options;
-  options.input = (dir.path() / "covered.mp4").string();
-  testing::WriteVideo(options.input, frames, 23);
-  options.hold_bytes = hold_frames * frames.front().total() * 3;
-  clip.result = TrackVideo(options);
+  clip.result = TrackThroughH264(frames, hold_frames * frames.front().total() * 3);
   return clip;
 }
 
