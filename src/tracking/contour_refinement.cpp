@@ -360,13 +360,13 @@ double ScoreIntegral(const Patch& patch, int column, double r0, double r1, doubl
 }
 
 // One column of a corner's window (RefineCorner): its index, its distance inside the corner
-// (negative beyond it), and in its rows the corner line, the band about it and the fitted
-// interior (clamped to the band).
+// (negative beyond it), and in its rows the corner line, the band about it (and the whole
+// rows within it, first to last, inside the patch) and the fitted interior (clamped to the
+// band).
 struct TipColumn {
   int i = 0;
   double d = 0.0, line = 0.0, r0 = 0.0, r1 = 0.0, r_iu = 0.0, r_il = 0.0;
-  int first_row() const { return std::max(0, static_cast<int>(std::ceil(r0))); }
-  int last_row(const Patch& patch) const { return std::min(patch.rows - 1, static_cast<int>(std::floor(r1))); }
+  int first = 0, last = -1;
 };
 
 // The columns from 6 px beyond `corner` to `reach` inside it, the band `above` and `below`
@@ -385,6 +385,8 @@ std::vector<TipColumn> TipWindow(const Patch& patch, const Geometry& g, cv::Poin
     c.line = patch.Row(line);
     c.r0 = patch.Row(line - above);
     c.r1 = patch.Row(line + below);
+    c.first = std::max(0, static_cast<int>(std::ceil(c.r0)));
+    c.last = std::min(patch.rows - 1, static_cast<int>(std::floor(c.r1)));
     c.r_iu = std::clamp(patch.Row(ColumnV(g, Curve::kInnerUpper, u, nullptr)), c.r0, c.r1);
     c.r_il = std::clamp(patch.Row(ColumnV(g, Curve::kInnerLower, u, nullptr)), c.r0, c.r1);
     window.push_back(c);
@@ -406,9 +408,9 @@ std::vector<double> UnmixedMass(const Patch& patch, const std::vector<TipColumn>
   int skin_n = 0, lip_n = 0;
   for (const TipColumn& c : window) {
     if (c.d <= -kSkinFromPx) {
-      for (int j = c.first_row(); j <= c.last_row(patch); ++j, ++skin_n) skin += colour(c.i, j);
+      for (int j = c.first; j <= c.last; ++j, ++skin_n) skin += colour(c.i, j);
     } else if (c.d >= reach - kLipColumnsPx) {
-      for (int j = c.first_row(); j <= c.last_row(patch); ++j) {
+      for (int j = c.first; j <= c.last; ++j) {
         if (patch.s[static_cast<size_t>(c.i) * patch.rows + j] < kLipScore) continue;
         lip += colour(c.i, j);
         ++lip_n;
@@ -424,7 +426,7 @@ std::vector<double> UnmixedMass(const Patch& patch, const std::vector<TipColumn>
   std::vector<double> mass;
   for (const TipColumn& c : window) {
     double sum = 0.0;
-    for (int j = c.first_row(); j <= c.last_row(patch); ++j) {
+    for (int j = c.first; j <= c.last; ++j) {
       const bool interior = c.r_il > c.r_iu && j >= c.r_iu && j <= c.r_il;
       sum += interior ? 1.0 : std::clamp((colour(c.i, j) - skin).dot(axis) / length2, 0.0, 1.25);
     }
@@ -490,7 +492,7 @@ CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
     for (const TipColumn& c : window) {
       if (c.d > -kSkinFromPx) continue;
       const size_t base = static_cast<size_t>(c.i) * patch.rows;
-      for (int j = c.first_row(); j <= c.last_row(patch); ++j, ++count) sum += patch.s[base + j];
+      for (int j = c.first; j <= c.last; ++j, ++count) sum += patch.s[base + j];
     }
     if (count > 0) {
       const double skin = std::clamp(sum / count + kSkinMargin, kLowestSkin, -1.0);
