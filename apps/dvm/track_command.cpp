@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
           }
           if (result.live) {
             // What a live user checks against the frame interval: a fitted frame's work,
-            // apart from the searches for the face (the first frame, and after a loss).
+            // apart from the searches for the mouth (the first frame, and after a loss).
             char work[160];
             std::snprintf(work, sizeof work, "; tracking work %.2f ms a frame on average, a fitted frame's at most "
                           "%.2f ms, a search for the mouth's %.1f ms", result.mean_work_ms, result.max_fit_work_ms,

@@ -544,9 +544,9 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
   result.measures = Measure(current);
   // The width reported reaches the tips that unmixing colours finds (see RefineCorner); the
   // template, the heights measured about its corner line and the next frame's start keep
-  // the scores' tips. Fed back into the fit as well, they read the photo face's 40 px
-  // mouths as well, but a 40 px mouth's thin upper lip over teeth at noise 5 then collapsed
-  // onto the teeth (bench_tracking's case: opening MAE 0.44 → 0.53 px, over its target).
+  // the scores' tips. Fed back into the fit too, they read the photo face's 40 px mouths
+  // no worse, but a 40 px mouth's thin upper lip over teeth at noise 5 then collapsed onto
+  // the teeth (bench_tracking's case: opening MAE 0.44 → 0.53 px, over its target).
   result.measures.width_px += unmixed_extra_px;
   result.confidence = InsideFrame(bgr, current) ? Confidence(patch, g) : 0.0;
   return result;
