@@ -502,9 +502,6 @@ CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
   auto plain_integral = [&](int i, double r0, double r1) {
     return Prefix(patch.m, patch.pm, patch.rows, i, r1) - Prefix(patch.m, patch.pm, patch.rows, i, r0);
   };
-  auto integral_from_floor = [&](int i, double r0, double r1) {
-    return score_floor < -1.0 ? ScoreIntegral(patch, i, r0, r1, score_floor) : plain_integral(i, r0, r1);
-  };
   // `mass` feeds the tip model; `plain_mass`, counted from −1, the tip's v below (a floor
   // under the skin's score would add a baseline there that reads as thickness).
   std::vector<double> d0, mass, plain_mass;
@@ -512,12 +509,15 @@ CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
   const int band_above = static_cast<int>(std::ceil(above / patch.step));
   const int band_rows = band_above + static_cast<int>(std::ceil(below / patch.step)) + 1;
   for (const TipColumn& c : window) {
-    double integral = integral_from_floor(c.i, c.r0, c.r1), plain = plain_integral(c.i, c.r0, c.r1);
     // The fitted interior counts as mouth whatever its colour (teeth, dark, and the grey
     // where they meet).
-    if (c.r_il > c.r_iu) {
-      integral += (c.r_il - c.r_iu) - integral_from_floor(c.i, c.r_iu, c.r_il);
-      plain += (c.r_il - c.r_iu) - plain_integral(c.i, c.r_iu, c.r_il);
+    const bool interior = c.r_il > c.r_iu;
+    double plain = plain_integral(c.i, c.r0, c.r1);
+    if (interior) plain += (c.r_il - c.r_iu) - plain_integral(c.i, c.r_iu, c.r_il);
+    double integral = plain;
+    if (score_floor < -1.0) {
+      integral = ScoreIntegral(patch, c.i, c.r0, c.r1, score_floor);
+      if (interior) integral += (c.r_il - c.r_iu) - ScoreIntegral(patch, c.i, c.r_iu, c.r_il, score_floor);
     }
     d0.push_back(c.d);
     mass.push_back(0.5 * (integral + (c.r1 - c.r0)) * patch.step);
@@ -546,6 +546,38 @@ CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
     tap_sum += tap_w[t];
   }
   const size_t n = d0.size();
+  Bounds bounds;
+  bounds.lo.fill(0.0);
+  bounds.hi.fill(0.0);
+  bounds.lo[kTip] = -0.15 * g.half - 1.0;
+  // Outwards, no further than blur and chroma subsampling can hide a pointed tip beyond
+  // where the template's lip colour ends: on renders the tip lies on average 0.3 px beyond
+  // it at 40 px, 0.5 at 100 and 1.1 at 160. A real mouth's lips end bluntly where they
+  // meet, and the shading of the skin fold beyond looks like more tip: unbounded, the fit
+  // went 2–3 px out at each GRID corner.
+  bounds.hi[kTip] = kTipReachPx + kTipReachShare * g.half;
+  {
+    // Roundness is read near what the whole contour says (the template's corner
+    // bluntness, which a round-ended mouth raises to about 0.3 and a pointed one leaves
+    // near 0): at the tip alone a round end and a pointed one further out look alike.
+    const double expected = std::clamp(3.0 * g.blunt, 0.0, 1.0);
+    bounds.lo[kRound] = std::max(0.0, expected - 0.15);
+    bounds.hi[kRound] = std::min(1.0, expected + 0.15);
+  }
+  // The blur across the tip is held near a typical camera's (lens, sensor, resampling
+  // and the column's own width): left free, it trades off against roundness and tip
+  // position, and a pointed corner then reads as a rounder one further in.
+  constexpr double kTipBlur = 0.8;
+  bounds.lo[kSigma] = 0.7;
+  bounds.hi[kSigma] = 0.9;
+  bounds.lo[kBend] = -0.5;
+  bounds.hi[kBend] = 0.5;
+  Params first{}, least{};
+  first[kTip] = 0.25;
+  first[kRound] = 0.15;
+  first[kSigma] = 0.1;
+  first[kBend] = 0.1;
+  least[kTip] = least[kRound] = least[kSigma] = least[kBend] = 0.005;
   // The tip model fitted to one profile of column masses (mass or unmixed).
   auto fit_tip = [&](const std::vector<double>& profile) {
     double mass_mean = 0.0;
@@ -579,32 +611,6 @@ CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
       }
       return -error;
     };
-    Bounds bounds;
-    bounds.lo.fill(0.0);
-    bounds.hi.fill(0.0);
-    bounds.lo[kTip] = -0.15 * g.half - 1.0;
-    // Outwards, no further than blur and chroma subsampling can hide a pointed tip beyond
-    // where the template's lip colour ends: on renders the tip lies on average 0.3 px beyond
-    // it at 40 px, 0.5 at 100 and 1.1 at 160. A real mouth's lips end bluntly where they
-    // meet, and the shading of the skin fold beyond looks like more tip: unbounded, the fit
-    // went 2–3 px out at each GRID corner.
-    bounds.hi[kTip] = kTipReachPx + kTipReachShare * g.half;
-    {
-      // Roundness is read near what the whole contour says (the template's corner
-      // bluntness, which a round-ended mouth raises to about 0.3 and a pointed one leaves
-      // near 0): at the tip alone a round end and a pointed one further out look alike.
-      const double expected = std::clamp(3.0 * g.blunt, 0.0, 1.0);
-      bounds.lo[kRound] = std::max(0.0, expected - 0.15);
-      bounds.hi[kRound] = std::min(1.0, expected + 0.15);
-    }
-    // The blur across the tip is held near a typical camera's (lens, sensor, resampling
-    // and the column's own width): left free, it trades off against roundness and tip
-    // position, and a pointed corner then reads as a rounder one further in.
-    constexpr double kTipBlur = 0.8;
-    bounds.lo[kSigma] = 0.7;
-    bounds.hi[kSigma] = 0.9;
-    bounds.lo[kBend] = -0.5;
-    bounds.hi[kBend] = 0.5;
     Params x{};
     double best = kNegInf;
     for (double tip = std::max(bounds.lo[kTip], -4.0); tip <= std::min(bounds.hi[kTip], 4.0); tip += 0.5) {
@@ -620,12 +626,6 @@ CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
         }
       }
     }
-    Params first{}, least{};
-    first[kTip] = 0.25;
-    first[kRound] = 0.15;
-    first[kSigma] = 0.1;
-    first[kBend] = 0.1;
-    least[kTip] = least[kRound] = least[kSigma] = least[kBend] = 0.005;
     CoordinateSearch(energy, bounds, {kTip, kRound, kSigma, kBend}, first, least, 400, &x);
     return x;
   };
