@@ -17,6 +17,14 @@ constexpr int kStartRounds = 3;
 // through less red lip pixels (MouthFinder::FindMouth's `grow`) is tried too, and the
 // more confident start kept.
 constexpr double kSureStartConfidence = 0.5;
+// A start's corner line lies within this of the image's horizontal. The frontal-face
+// cascade finds faces within about 15° of upright, and a mouth that turns further turns
+// while it is tracked, not at a start. A start turned past it has fitted something else:
+// on pcavs_00015's frame 24 the blob's fit put one corner on the upper lip's middle and
+// the other on the chin, 55° from the lips (confidence 0.60). Where a track was lost just
+// before it (in a trial with the tips' reach measured frame by frame), the 127 frames
+// tracked from that start were all reported turned by about a radian, as `ok`.
+constexpr double kMostTurnedStartRad = 0.6;
 // Mouths up to the first width have their tips' reach averaged over the frames
 // (TrackerOptions::tip_reach_adaptation); from there to the second the share of each
 // frame's own rises to 1. What blur hides of a tip is the same number of px at any size,
@@ -94,6 +102,7 @@ bool LipTracker::Start(const cv::Mat& bgr) {
       colours.Learn(TemplateFitter::SampleColours(bgr, lips), 1.0);
     }
     fit = fitter_.Fit(bgr, colours, lips, nullptr);
+    if (std::abs(fit.lips.angle_rad) > kMostTurnedStartRad) return;
     if (fit.confidence > best.confidence) {
       best = fit;
       best_colours = colours;

@@ -13,7 +13,9 @@
 
 #include "io/atomic_file.h"
 #include "io/curve_csv.h"
+#include "media/video_reader.h"
 #include "tracking/drawn_mouth.h"
+#include "tracking/lip_tracker.h"
 #include "tracking/video_fixtures.h"
 
 namespace dvm::tracking {
@@ -333,6 +335,28 @@ TEST(TrackVideo, CornerTipsStayNearTheLipColoursEndOnGrid) {
     EXPECT_LT(sum / static_cast<double>(tips.track.frames.size()), 2.5);
     EXPECT_LT(widest, 4.0);
   }
+}
+
+// A search for the mouth on pcavs_00015's frame 24 (the head turned, a pale upper lip, the
+// lower lip's lit top as bright as the skin) fitted the lip-coloured blob with one corner
+// on the upper lip's middle and the other on the chin: 0.96 rad from the lips, confidence
+// 0.60 (a track searching there after a loss went on turned by a radian). A start turned
+// that far is not taken; the next candidate lies on the lips. The 68-point landmark net
+// puts this frame's corners at (65.6, 112.2) and (97.1, 116.5): midpoint (81.3, 114.4),
+// 0.14 rad.
+TEST(LipTracker, AStartTurnedOnItsSideIsNotTaken) {
+  const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "faces" / "pcavs_00015.mp4";
+  if (!fs::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
+  auto source = media::OpenFrameSource(clip.string(), {});
+  media::VideoFrame frame;
+  for (int k = 0; k <= 24; ++k) ASSERT_TRUE(source->Next(&frame)) << "frame " << k;
+  LipTracker tracker{TrackerOptions{}};
+  const MouthObservation seen = tracker.Track(cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()));
+  ASSERT_TRUE(seen.searched);
+  ASSERT_TRUE(seen.ok);
+  EXPECT_NEAR(seen.lips.angle_rad, 0.14, 0.2);
+  EXPECT_NEAR(seen.lips.centre_x_px, 81.3, 3.0);
+  EXPECT_NEAR(seen.lips.centre_y_px, 114.4, 3.0);
 }
 
 }  // namespace
