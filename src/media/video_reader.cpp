@@ -2,12 +2,14 @@
 
 #include <condition_variable>
 #include <cmath>
+#include <cstring>
 #include <deque>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "media/av_error.h"
 #include "media/av_handles.h"
@@ -17,6 +19,7 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavutil/avutil.h>
+#include <libavutil/display.h>
 #include <libavutil/log.h>
 }
 
@@ -27,6 +30,57 @@ constexpr size_t kMaxMessages = 20;
 
 void AddMessage(FrameSourceReport* report, std::string message) {
   if (report->messages.size() < kMaxMessages) report->messages.push_back(std::move(message));
+}
+
+// How far a player turns the stream's frames clockwise for display, from its display
+// matrix (what a phone writes for a portrait recording: landscape frames and a quarter
+// turn), as ffmpeg's own autorotation reads it: 0, 90, 180 or 270. A turn that is not a
+// multiple of 90° (to within 1°) is left out, and said so in `note`.
+int DisplayTurnClockwise(const AVStream* stream, std::string* note) {
+  size_t size = 0;
+  const uint8_t* data = av_stream_get_side_data(stream, AV_PKT_DATA_DISPLAYMATRIX, &size);
+  if (data == nullptr || size < 9 * sizeof(int32_t)) return 0;
+  int32_t matrix[9];
+  std::memcpy(matrix, data, sizeof(matrix));
+  double turn = -av_display_rotation_get(matrix);  // counter-clockwise → clockwise
+  if (!std::isfinite(turn)) return 0;
+  turn -= 360.0 * std::floor(turn / 360.0 + 0.9 / 360.0);  // [−0.9, 359.1)
+  const double quarter = std::round(turn / 90.0);
+  if (std::abs(turn - 90.0 * quarter) > 1.0) {
+    *note = "its display matrix turns frames by " + std::to_string(std::lround(turn)) +
+            "°, not a multiple of 90°: frames are read as stored";
+    return 0;
+  }
+  return static_cast<int>(quarter) % 4 * 90;
+}
+
+// Turns a packed frame clockwise by 90, 180 or 270° (through `scratch`).
+void TurnClockwise(int degrees, VideoFrame* frame, std::vector<uint8_t>* scratch) {
+  const int w = frame->width, h = frame->height, n = ChannelCount(frame->format);
+  scratch->resize(frame->pixels.size());
+  const uint8_t* src = frame->pixels.data();
+  uint8_t* dst = scratch->data();
+  const int out_w = degrees == 180 ? w : h;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      int ox = 0, oy = 0;
+      if (degrees == 90) {
+        ox = h - 1 - y;
+        oy = x;
+      } else if (degrees == 180) {
+        ox = w - 1 - x;
+        oy = h - 1 - y;
+      } else {
+        ox = y;
+        oy = w - 1 - x;
+      }
+      const uint8_t* from = src + (static_cast<size_t>(y) * w + x) * n;
+      uint8_t* to = dst + (static_cast<size_t>(oy) * out_w + ox) * n;
+      for (int c = 0; c < n; ++c) to[c] = from[c];
+    }
+  }
+  frame->pixels.swap(*scratch);
+  if (degrees != 180) std::swap(frame->width, frame->height);
 }
 
 // A file, "-" (stdin) or a FIFO, decoded by libavformat/libavcodec.
@@ -68,6 +122,9 @@ class DecodedSource final : public FrameSource {
       start_pts_ = stream->start_time;
       have_start_ = true;
     }
+    std::string turn_note;
+    turn_clockwise_ = DisplayTurnClockwise(stream, &turn_note);
+    if (!turn_note.empty()) AddMessage(&report_, "'" + name_ + "': " + turn_note);
     packet_.reset(av_packet_alloc());
     frame_.reset(av_frame_alloc());
     if (!packet_ || !frame_) throw std::runtime_error("out of memory opening '" + name_ + "'");
@@ -157,6 +214,7 @@ class DecodedSource final : public FrameSource {
         continue;
       }
       converter_.Convert(frame_.get(), format_, out);
+      if (turn_clockwise_ != 0) TurnClockwise(turn_clockwise_, out, &turn_scratch_);
       out->frame_index = index;
       out->pts_ms = pts_ms;
       av_frame_unref(frame_.get());
@@ -177,6 +235,8 @@ class DecodedSource final : public FrameSource {
   PacketPtr packet_;
   FramePtr frame_;
   FrameConverter converter_;
+  int turn_clockwise_ = 0;  // see DisplayTurnClockwise
+  std::vector<uint8_t> turn_scratch_;
   int stream_index_ = -1;
   double time_base_s_ = 0.0;
   double fps_ = 0.0;

@@ -11,7 +11,9 @@
 //                              driver for a mode, which it may round.
 //
 // Frames come out as plain bytes (no OpenCV types here): BGR (3 bytes a pixel) or gray,
-// rows packed (stride = width × channels).
+// rows packed (stride = width × channels), upright as a player shows them: a file whose
+// display matrix turns its frames by a multiple of 90° (phones record portrait video as
+// landscape frames and a quarter turn) has them turned so, as ffmpeg does by default.
 //
 // Clock. `pts_ms` is the frame's presentation time on the container's clock, from the
 // stream's own timestamps, never from counting frames:

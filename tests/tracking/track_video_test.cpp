@@ -284,6 +284,50 @@ TEST(TrackVideo, NeverLosesTheMouthOnGrid) {
   EXPECT_EQ(clips, 11);
 }
 
+// A clip as a phone stores a portrait recording: frames on their side, and a display
+// matrix that turns them upright (here GRID's bbaf2n turned a quarter counter-clockwise and
+// re-encoded, tagged to be turned back). Before the reader honoured the matrix the face lay
+// on its side and every frame was lost; now it tracks as the upright clip does.
+TEST(TrackVideo, TracksAClipStoredOnItsSideAsItIsShown) {
+  const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "grid" / "bbaf2n.mpg";
+  if (!fs::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
+  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  ScratchDir dir;
+  const fs::path stored = dir.path() / "stored.mp4", turned = dir.path() / "portrait.mp4";
+  // (ffmpeg 5.1 writes the tag as a display matrix only when it copies the stream.)
+  for (const std::string& make :
+       {"ffmpeg -nostdin -v error -y -i '" + clip.string() +
+            "' -vf transpose=cclock -an -c:v libx264 -crf 12 '" + stored.string() + "'",
+        "ffmpeg -nostdin -v error -y -i '" + stored.string() + "' -c copy -metadata:s:v:0 rotate=-90 '" +
+            turned.string() + "'"}) {
+    ASSERT_EQ(std::system(make.c_str()), 0) << make;
+  }
+  TrackVideoOptions options;
+  options.input = clip.string();
+  const TrackVideoResult upright = TrackVideo(options);
+  options.input = turned.string();
+  const TrackVideoResult result = TrackVideo(options);
+  ASSERT_EQ(result.frames, 75);
+  EXPECT_EQ(result.lost_frames, 0);
+  ASSERT_EQ(result.track.frames.size(), upright.track.frames.size());
+  double width = 0.0, opening = 0.0, centre_x = 0.0, centre_y = 0.0;
+  for (size_t k = 0; k < result.track.frames.size(); ++k) {
+    const io::TrackFrame& a = result.track.frames[k];
+    const io::TrackFrame& b = upright.track.frames[k];
+    width += std::abs(a.values[0] - b.values[0]);
+    opening += std::abs(a.values[1] - b.values[1]);
+    centre_x += std::abs(a.extra[0] - b.extra[0]);
+    centre_y += std::abs(a.extra[1] - b.extra[1]);
+  }
+  const double n = static_cast<double>(result.track.frames.size());
+  // The re-encoding alone moves the measures a little (measured, on average: width 0.72
+  // px, opening 0.46, centre 0.17 and 0.38).
+  EXPECT_LT(width / n, 2.0);
+  EXPECT_LT(opening / n, 1.5);
+  EXPECT_LT(centre_x / n, 1.0);  // the same place in the upright frame
+  EXPECT_LT(centre_y / n, 1.0);
+}
+
 // A clear gap's lower edge is read from the colour steps met coming up from the lower lip;
 // the scan started so near the lip's outer edge that at GRID's 40 px that edge's own blur
 // was the first step met, and the whole lower lip read as gap (brbk7n frame 31 by eye:

@@ -5,6 +5,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <iterator>
+#include <cstdlib>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -84,6 +87,63 @@ TEST(VideoReader, BgrFramesArePackedRowsOfThreeBytes) {
   ASSERT_EQ(frame.pixels.size(), 64u * 48u * 3u);
   EXPECT_EQ(frame.format, PixelFormat::kBgr24);
   EXPECT_NEAR(Mean(frame), 20.0, 2.5);
+}
+
+// Phones record portrait video as landscape frames with a display matrix that turns them
+// a quarter; players and ffmpeg show them upright, and the tracker must see them so (a GRID
+// clip stored on its side, its display matrix turning it back, was lost on all 75 frames:
+// a face on its side is no frontal face). Each turn's frame is compared with what ffmpeg
+// itself shows for the file (its default autorotation).
+TEST(VideoReader, FramesComeUprightAsTheirDisplayMatrixTurnsThem) {
+  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  ScratchDir dir;
+  const fs::path stored = dir.path() / "stored.mp4";
+  {
+    // A bright block in the top-left corner of a grey frame: every turn puts it elsewhere.
+    VideoWriterOptions options;
+    options.width = 64;
+    options.height = 48;
+    options.crf = 10;
+    io::AtomicFile file(stored.string());
+    VideoWriter writer(file.stream(), options, nullptr, stored.string());
+    VideoFrame frame;
+    frame.width = 64;
+    frame.height = 48;
+    frame.format = PixelFormat::kGray8;
+    frame.pixels.assign(64 * 48, 60);
+    for (int y = 0; y < 16; ++y) {
+      for (int x = 0; x < 24; ++x) frame.pixels[static_cast<size_t>(y) * 64 + x] = 230;
+    }
+    for (int k = 0; k < 3; ++k) writer.Write(frame);
+    writer.Finish();
+    file.Commit();
+  }
+  FrameSourceOptions gray;
+  gray.format = PixelFormat::kGray8;
+  for (const int turn : {90, 180, 270}) {
+    SCOPED_TRACE("rotate=" + std::to_string(turn));
+    const fs::path turned = dir.path() / ("turned" + std::to_string(turn) + ".mp4");
+    const fs::path shown = dir.path() / ("shown" + std::to_string(turn) + ".gray");
+    const std::string tag = "ffmpeg -nostdin -v error -y -i '" + stored.string() +
+                            "' -c copy -metadata:s:v:0 rotate=" + std::to_string(turn) + " '" +
+                            turned.string() + "'";
+    const std::string show = "ffmpeg -nostdin -v error -y -i '" + turned.string() +
+                             "' -frames:v 1 -f rawvideo -pix_fmt gray '" + shown.string() + "'";
+    ASSERT_EQ(std::system(tag.c_str()), 0) << tag;
+    ASSERT_EQ(std::system(show.c_str()), 0) << show;
+    std::ifstream in(shown, std::ios::binary);
+    const std::vector<uint8_t> expected((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto source = OpenFrameSource(turned.string(), gray);
+    VideoFrame frame;
+    ASSERT_TRUE(source->Next(&frame));
+    EXPECT_EQ(frame.width, turn == 180 ? 64 : 48);
+    EXPECT_EQ(frame.height, turn == 180 ? 48 : 64);
+    ASSERT_EQ(frame.pixels.size(), expected.size());
+    double difference = 0.0;
+    for (size_t i = 0; i < expected.size(); ++i) difference += std::abs(frame.pixels[i] - expected[i]);
+    // A wrong turn moves 384 px of the block by 170 levels: ≥ 42 on average.
+    EXPECT_LT(difference / static_cast<double>(expected.size()), 2.0);
+  }
 }
 
 TEST(VideoReader, MissingFileNamesIt) {
