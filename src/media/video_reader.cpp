@@ -151,6 +151,9 @@ class DecodedSource final : public FrameSource {
   void FeedPacket() {
     while (true) {
       const int status = av_read_frame(format_context_.get(), packet_.get());
+      if (status == AVERROR_INVALIDDATA && packets_sent_ == 0) {
+        throw std::runtime_error(UnreadableStart());
+      }
       if (status == AVERROR_EOF || status == AVERROR_INVALIDDATA) {
         // A truncated or garbled tail ends the stream; what was decoded stands.
         if (status != AVERROR_EOF) {
@@ -170,6 +173,7 @@ class DecodedSource final : public FrameSource {
       const int sent = avcodec_send_packet(codec_context_.get(), packet_.get());
       const int64_t pts = packet_->pts;
       av_packet_unref(packet_.get());
+      if (sent >= 0) ++packets_sent_;
       if (sent < 0 && sent != AVERROR(EAGAIN)) {
         ++report_.frames_damaged;
         AddMessage(&report_, "'" + name_ + "': damaged packet" +
@@ -223,6 +227,23 @@ class DecodedSource final : public FrameSource {
     }
   }
 
+  // Why not even the first packet of a stream whose header could be read. An MP4 or
+  // MOV written with its index (the moov box) after the data, as most cameras and encoders
+  // write it, has to be read by seeking back: through a pipe it cannot be (ffmpeg fails the
+  // same way).
+  std::string UnreadableStart() const {
+    const AVIOContext* io = format_context_->pb;
+    const bool seekable = io != nullptr && (io->seekable & AVIO_SEEKABLE_NORMAL) != 0;
+    const AVInputFormat* input = format_context_->iformat;
+    const std::string demuxer = input != nullptr ? input->name : "";
+    if (!seekable && demuxer.rfind("mov", 0) == 0) {
+      return "'" + name_ + "': an MP4 or MOV file whose index (moov box) follows its data cannot be read " +
+             "through a pipe: give the file's path instead, or rewrite it with its index first " +
+             "(ffmpeg -i IN -c copy -movflags +faststart OUT.mp4)";
+    }
+    return "'" + name_ + "': unreadable data before its first video frame";
+  }
+
   double PtsToMs(int64_t pts) const { return static_cast<double>(pts) * time_base_s_ * 1000.0; }
   static std::string FormatMs(double ms) {
     return std::to_string(static_cast<long>(std::lround(ms))) + " ms";
@@ -244,6 +265,7 @@ class DecodedSource final : public FrameSource {
   bool have_start_ = false;
   bool flushed_ = false;
   long next_index_ = 0;
+  long packets_sent_ = 0;  // of our stream, accepted by the decoder
   double last_pts_ms_ = 0.0;
   FrameSourceReport report_;
 };

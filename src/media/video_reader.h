@@ -29,8 +29,9 @@
 //
 // Damage. A packet the decoder rejects, or a frame it marks corrupt, is counted in the
 // report (with a message naming the frame) and skipped; decoding goes on. A file that
-// cannot be opened throws std::runtime_error; one with no video stream throws
-// std::invalid_argument naming it.
+// cannot be opened throws std::runtime_error, and so does Next() when not even the first
+// packet can be read (through a pipe, an MP4 whose index comes last: the message says how
+// to read it); one with no video stream throws std::invalid_argument naming it.
 //
 // Live. A V4L2 camera is always live: Next() returns the newest frame the driver holds and
 // counts the older ones it skipped, and gaps in the driver's sequence numbers count as

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <iterator>
 #include <cstdlib>
 #include <cmath>
@@ -251,6 +252,60 @@ TEST(VideoReader, ReadsAY4mStreamFromAFifo) {
   }
   writer.join();
   EXPECT_EQ(count, 8);
+}
+
+// An MP4 with its index after the data (as dvm's writer, most cameras and encoders leave
+// it) cannot be read through a pipe, by ffmpeg either: that is said, with the way round it,
+// instead of "no video frame could be decoded".
+TEST(VideoReader, AnMp4ThroughAPipeWithItsIndexLastSaysHowToReadIt) {
+  ScratchDir dir;
+  // Noise, so that the file is larger than what the demuxer buffers (a small one is read
+  // whole before the index is needed, and works).
+  const std::string file = (dir.path() / "noise.mp4").string();
+  {
+    VideoWriterOptions options;
+    options.width = 160;
+    options.height = 120;
+    options.crf = 10;
+    io::AtomicFile out(file);
+    VideoWriter writer(out.stream(), options, nullptr, file);
+    VideoFrame frame;
+    frame.width = 160;
+    frame.height = 120;
+    frame.format = PixelFormat::kGray8;
+    frame.pixels.resize(160 * 120);
+    uint32_t state = 12345;
+    for (int k = 0; k < 10; ++k) {
+      for (uint8_t& p : frame.pixels) p = static_cast<uint8_t>((state = state * 1664525u + 1013904223u) >> 24);
+      writer.Write(frame);
+    }
+    writer.Finish();
+    out.Commit();
+  }
+  ASSERT_GT(fs::file_size(file), 100000u);
+  const fs::path fifo = dir.path() / "noise-fifo.mp4";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  // The reader gives up before the end: the writer's pipe then breaks, which must not kill
+  // the test.
+  const auto broken_pipe = std::signal(SIGPIPE, SIG_IGN);
+  std::thread writer([&] {
+    std::ifstream in(file, std::ios::binary);
+    std::ofstream(fifo, std::ios::binary) << in.rdbuf();
+  });
+  try {
+    auto source = OpenFrameSource(fifo.string(), FrameSourceOptions{});
+    VideoFrame frame;
+    while (source->Next(&frame)) {
+    }
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(fifo.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("cannot be read through a pipe"), std::string::npos) << what;
+    EXPECT_NE(what.find("-movflags +faststart"), std::string::npos) << what;
+  }
+  writer.join();
+  std::signal(SIGPIPE, broken_pipe);
 }
 
 TEST(VideoReader, LiveModeDropsWhatASlowConsumerCannotTake) {
