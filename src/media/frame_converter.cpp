@@ -1,5 +1,7 @@
 #include "media/frame_converter.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -16,12 +18,30 @@ void FrameConverter::SwsFreer::operator()(SwsContext* context) const { sws_freeC
 FrameConverter::FrameConverter() = default;
 FrameConverter::~FrameConverter() = default;
 
-void FrameConverter::Convert(const AVFrame* frame, PixelFormat format, VideoFrame* out) {
+void SquarePixelSize(int width, int height, int sar_num, int sar_den, int* square_width, int* square_height) {
+  *square_width = width;
+  *square_height = height;
+  if (sar_num <= 0 || sar_den <= 0 || sar_num == sar_den) return;
+  const double ratio = static_cast<double>(sar_num) / sar_den;
+  auto even = [](double v) { return 2 * static_cast<int>(std::lround(0.5 * v)); };
+  if (ratio > 1.0) {
+    *square_width = std::max(width, even(width * ratio));
+  } else {
+    *square_height = std::max(height, even(height / ratio));
+  }
+}
+
+void FrameConverter::Convert(const AVFrame* frame, PixelFormat format, VideoFrame* out, int width, int height) {
   const int channels = ChannelCount(format);
-  out->width = frame->width;
-  out->height = frame->height;
+  if (width <= 0 || height <= 0) {
+    width = frame->width;
+    height = frame->height;
+  }
+  const bool resample = width != frame->width || height != frame->height;
+  out->width = width;
+  out->height = height;
   out->format = format;
-  out->pixels.resize(static_cast<size_t>(frame->width) * frame->height * channels);
+  out->pixels.resize(static_cast<size_t>(width) * height * channels);
   const auto source_format = static_cast<AVPixelFormat>(frame->format);
   const bool planar_yuv = source_format == AV_PIX_FMT_YUV420P ||
                           source_format == AV_PIX_FMT_YUVJ420P ||
@@ -29,7 +49,7 @@ void FrameConverter::Convert(const AVFrame* frame, PixelFormat format, VideoFram
                           source_format == AV_PIX_FMT_YUVJ422P ||
                           source_format == AV_PIX_FMT_YUV444P ||
                           source_format == AV_PIX_FMT_YUVJ444P;
-  if (format == PixelFormat::kGray8 && planar_yuv) {
+  if (format == PixelFormat::kGray8 && planar_yuv && !resample) {
     // The luma plane is the gray image, expanded from video range (16..235) unless the
     // source is full range already.
     const bool full_range = frame->color_range == AVCOL_RANGE_JPEG ||
@@ -52,15 +72,18 @@ void FrameConverter::Convert(const AVFrame* frame, PixelFormat format, VideoFram
   // Full horizontal chroma interpolation: the lip/skin boundary is mostly a chroma edge,
   // and the fast path's chroma replication would put it on even columns only. Without
   // SWS_ACCURATE_RND (±1 in the last bit) swscale keeps its SIMD paths: 5× faster.
+  // Resampled (non-square pixels), bicubic: what a player shows.
   SwsContext* context = sws_getCachedContext(
-      context_.release(), frame->width, frame->height, source_format, frame->width,
-      frame->height, target, SWS_BILINEAR | SWS_FULL_CHR_H_INT, nullptr,
-      nullptr, nullptr);
+      context_.release(), frame->width, frame->height, source_format, width, height, target,
+      (resample ? SWS_BICUBIC : SWS_BILINEAR) | SWS_FULL_CHR_H_INT, nullptr, nullptr, nullptr);
   // (A new geometry or format may get a new context at the old address: compare them.)
   const bool fresh = frame->width != details_width_ || frame->height != details_height_ ||
-                     frame->format != details_format_ || static_cast<int>(target) != details_target_;
+                     frame->format != details_format_ || static_cast<int>(target) != details_target_ ||
+                     width != details_out_width_ || height != details_out_height_;
   details_width_ = frame->width;
   details_height_ = frame->height;
+  details_out_width_ = width;
+  details_out_height_ = height;
   details_format_ = frame->format;
   details_target_ = static_cast<int>(target);
   context_.reset(context);
@@ -93,7 +116,7 @@ void FrameConverter::Convert(const AVFrame* frame, PixelFormat format, VideoFram
   constexpr size_t kSlackBytes = 256;
   if (scratch_.size() < bytes + kSlackBytes) scratch_.resize(bytes + kSlackBytes);
   uint8_t* planes[4] = {scratch_.data(), nullptr, nullptr, nullptr};
-  int strides[4] = {frame->width * channels, 0, 0, 0};
+  int strides[4] = {width * channels, 0, 0, 0};
   sws_scale(context, frame->data, frame->linesize, 0, frame->height, planes, strides);
   std::memcpy(out->pixels.data(), scratch_.data(), bytes);
 }

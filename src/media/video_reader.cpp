@@ -217,7 +217,18 @@ class DecodedSource final : public FrameSource {
         av_frame_unref(frame_.get());
         continue;
       }
-      converter_.Convert(frame_.get(), format_, out);
+      const AVRational sar = av_guess_sample_aspect_ratio(format_context_.get(), stream(), frame_.get());
+      int width = 0, height = 0;
+      SquarePixelSize(frame_->width, frame_->height, sar.num, sar.den, &width, &height);
+      if ((width != frame_->width || height != frame_->height) && !said_resampled_) {
+        said_resampled_ = true;
+        AddMessage(&report_, "'" + name_ + "': its pixels are " + std::to_string(sar.num) + ":" +
+                                 std::to_string(sar.den) + ", not square: frames are resampled from " +
+                                 std::to_string(frame_->width) + "×" + std::to_string(frame_->height) +
+                                 " to " + std::to_string(width) + "×" + std::to_string(height) +
+                                 ", as shown");
+      }
+      converter_.Convert(frame_.get(), format_, out, width, height);
       if (turn_clockwise_ != 0) TurnClockwise(turn_clockwise_, out, &turn_scratch_);
       out->frame_index = index;
       out->pts_ms = pts_ms;
@@ -244,6 +255,7 @@ class DecodedSource final : public FrameSource {
     return "'" + name_ + "': unreadable data before its first video frame";
   }
 
+  AVStream* stream() const { return format_context_->streams[stream_index_]; }
   double PtsToMs(int64_t pts) const { return static_cast<double>(pts) * time_base_s_ * 1000.0; }
   static std::string FormatMs(double ms) {
     return std::to_string(static_cast<long>(std::lround(ms))) + " ms";
@@ -257,6 +269,7 @@ class DecodedSource final : public FrameSource {
   FramePtr frame_;
   FrameConverter converter_;
   int turn_clockwise_ = 0;  // see DisplayTurnClockwise
+  bool said_resampled_ = false;  // the report says once that pixels are not square
   std::vector<uint8_t> turn_scratch_;
   int stream_index_ = -1;
   double time_base_s_ = 0.0;

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -284,48 +285,84 @@ TEST(TrackVideo, NeverLosesTheMouthOnGrid) {
   EXPECT_EQ(clips, 11);
 }
 
-// A clip as a phone stores a portrait recording: frames on their side, and a display
-// matrix that turns them upright (here GRID's bbaf2n turned a quarter counter-clockwise and
-// re-encoded, tagged to be turned back). Before the reader honoured the matrix the face lay
-// on its side and every frame was lost; now it tracks as the upright clip does.
-TEST(TrackVideo, TracksAClipStoredOnItsSideAsItIsShown) {
+// GRID's bbaf2n stored another way by ffmpeg (each command's `{in}` and `{out}` the files
+// it reads and writes, the first reading the clip), tracked, against the clip itself:
+// frames, lost frames and the mean absolute differences of width, opening and centre.
+struct Restored {
+  int frames = 0, lost = 0;
+  double width = 0.0, opening = 0.0, centre_x = 0.0, centre_y = 0.0;
+};
+std::optional<Restored> TrackRestoredGrid(const std::vector<std::string>& commands) {
   const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "grid" / "bbaf2n.mpg";
-  if (!fs::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
-  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  if (!fs::exists(clip) || std::system("ffmpeg -version > /dev/null 2>&1") != 0) return std::nullopt;
   ScratchDir dir;
-  const fs::path stored = dir.path() / "stored.mp4", turned = dir.path() / "portrait.mp4";
-  // (ffmpeg 5.1 writes the tag as a display matrix only when it copies the stream.)
-  for (const std::string& make :
-       {"ffmpeg -nostdin -v error -y -i '" + clip.string() +
-            "' -vf transpose=cclock -an -c:v libx264 -crf 12 '" + stored.string() + "'",
-        "ffmpeg -nostdin -v error -y -i '" + stored.string() + "' -c copy -metadata:s:v:0 rotate=-90 '" +
-            turned.string() + "'"}) {
-    ASSERT_EQ(std::system(make.c_str()), 0) << make;
+  fs::path in = clip;
+  for (size_t k = 0; k < commands.size(); ++k) {
+    const fs::path out = dir.path() / ("step" + std::to_string(k) + ".mp4");
+    std::string command = commands[k];
+    command.replace(command.find("{in}"), 4, "'" + in.string() + "'");
+    command.replace(command.find("{out}"), 5, "'" + out.string() + "'");
+    command = "ffmpeg -nostdin -v error -y " + command;
+    if (std::system(command.c_str()) != 0) {
+      ADD_FAILURE() << command;
+      return Restored{};
+    }
+    in = out;
   }
   TrackVideoOptions options;
   options.input = clip.string();
   const TrackVideoResult upright = TrackVideo(options);
-  options.input = turned.string();
+  options.input = in.string();
   const TrackVideoResult result = TrackVideo(options);
-  ASSERT_EQ(result.frames, 75);
-  EXPECT_EQ(result.lost_frames, 0);
-  ASSERT_EQ(result.track.frames.size(), upright.track.frames.size());
-  double width = 0.0, opening = 0.0, centre_x = 0.0, centre_y = 0.0;
-  for (size_t k = 0; k < result.track.frames.size(); ++k) {
+  Restored r;
+  r.frames = result.frames;
+  r.lost = result.lost_frames;
+  const size_t n = std::min(result.track.frames.size(), upright.track.frames.size());
+  for (size_t k = 0; k < n; ++k) {
     const io::TrackFrame& a = result.track.frames[k];
     const io::TrackFrame& b = upright.track.frames[k];
-    width += std::abs(a.values[0] - b.values[0]);
-    opening += std::abs(a.values[1] - b.values[1]);
-    centre_x += std::abs(a.extra[0] - b.extra[0]);
-    centre_y += std::abs(a.extra[1] - b.extra[1]);
+    r.width += std::abs(a.values[0] - b.values[0]) / static_cast<double>(n);
+    r.opening += std::abs(a.values[1] - b.values[1]) / static_cast<double>(n);
+    r.centre_x += std::abs(a.extra[0] - b.extra[0]) / static_cast<double>(n);
+    r.centre_y += std::abs(a.extra[1] - b.extra[1]) / static_cast<double>(n);
   }
-  const double n = static_cast<double>(result.track.frames.size());
+  return r;
+}
+
+// A clip as a phone stores a portrait recording: frames on their side, and a display
+// matrix that turns them upright (here bbaf2n turned a quarter counter-clockwise and
+// re-encoded, tagged to be turned back). Before the reader honoured the matrix the face lay
+// on its side and every frame was lost; now it tracks as the upright clip does.
+TEST(TrackVideo, TracksAClipStoredOnItsSideAsItIsShown) {
+  // (ffmpeg 5.1 writes the tag as a display matrix only when it copies the stream.)
+  const std::optional<Restored> r = TrackRestoredGrid(
+      {"-i {in} -vf transpose=cclock -an -c:v libx264 -crf 12 {out}", "-i {in} -c copy -metadata:s:v:0 rotate=-90 {out}"});
+  if (!r) GTEST_SKIP() << "no shared media or no ffmpeg";
+  ASSERT_EQ(r->frames, 75);
+  EXPECT_EQ(r->lost, 0);
   // The re-encoding alone moves the measures a little (measured, on average: width 0.72
   // px, opening 0.46, centre 0.17 and 0.38).
-  EXPECT_LT(width / n, 2.0);
-  EXPECT_LT(opening / n, 1.5);
-  EXPECT_LT(centre_x / n, 1.0);  // the same place in the upright frame
-  EXPECT_LT(centre_y / n, 1.0);
+  EXPECT_LT(r->width, 2.0);
+  EXPECT_LT(r->opening, 1.5);
+  EXPECT_LT(r->centre_x, 1.0);  // the same place in the upright frame
+  EXPECT_LT(r->centre_y, 1.0);
+}
+
+// Pixels that are not square (DV, HDV, some broadcast video): here bbaf2n squeezed to 270
+// of its 360 columns and tagged 4:3, as an anamorphic recording stores it. Read as stored,
+// the mouth was 8.7 px (a quarter) narrower than in the clip itself and as tall; resampled
+// to square pixels it reads as the clip does.
+TEST(TrackVideo, MeasuresAClipWithPixelsWiderThanTallInSquarePixels) {
+  const std::optional<Restored> r =
+      TrackRestoredGrid({"-i {in} -vf scale=270:288,setsar=4/3 -an -c:v libx264 -crf 12 {out}"});
+  if (!r) GTEST_SKIP() << "no shared media or no ffmpeg";
+  ASSERT_EQ(r->frames, 75);
+  EXPECT_EQ(r->lost, 0);
+  // Measured: width 0.72 px, opening 0.40, centre 0.24 and 0.57 on average.
+  EXPECT_LT(r->width, 2.0);
+  EXPECT_LT(r->opening, 1.5);
+  EXPECT_LT(r->centre_x, 1.0);
+  EXPECT_LT(r->centre_y, 1.0);
 }
 
 // A clear gap's lower edge is read from the colour steps met coming up from the lower lip;

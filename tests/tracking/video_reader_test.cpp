@@ -90,6 +90,35 @@ TEST(VideoReader, BgrFramesArePackedRowsOfThreeBytes) {
   EXPECT_NEAR(Mean(frame), 20.0, 2.5);
 }
 
+// A 64×48 gray clip (3 frames) with a bright block in the top-left corner of a grey frame:
+// every turn or stretch moves or reshapes it.
+void WriteBlock(const fs::path& path) {
+  VideoWriterOptions options;
+  options.width = 64;
+  options.height = 48;
+  options.crf = 10;
+  io::AtomicFile file(path.string());
+  VideoWriter writer(file.stream(), options, nullptr, path.string());
+  VideoFrame frame;
+  frame.width = 64;
+  frame.height = 48;
+  frame.format = PixelFormat::kGray8;
+  frame.pixels.assign(64 * 48, 60);
+  for (int y = 0; y < 16; ++y) {
+    for (int x = 0; x < 24; ++x) frame.pixels[static_cast<size_t>(y) * 64 + x] = 230;
+  }
+  for (int k = 0; k < 3; ++k) writer.Write(frame);
+  writer.Finish();
+  file.Commit();
+}
+
+bool RunFfmpeg(const std::string& arguments) {
+  const std::string command = "ffmpeg -nostdin -v error -y " + arguments;
+  const bool ok = std::system(command.c_str()) == 0;
+  if (!ok) ADD_FAILURE() << command;
+  return ok;
+}
+
 // Phones record portrait video as landscape frames with a display matrix that turns them
 // a quarter; players and ffmpeg show them upright, and the tracker must see them so (a GRID
 // clip stored on its side, its display matrix turning it back, was lost on all 75 frames:
@@ -99,39 +128,17 @@ TEST(VideoReader, FramesComeUprightAsTheirDisplayMatrixTurnsThem) {
   if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
   ScratchDir dir;
   const fs::path stored = dir.path() / "stored.mp4";
-  {
-    // A bright block in the top-left corner of a grey frame: every turn puts it elsewhere.
-    VideoWriterOptions options;
-    options.width = 64;
-    options.height = 48;
-    options.crf = 10;
-    io::AtomicFile file(stored.string());
-    VideoWriter writer(file.stream(), options, nullptr, stored.string());
-    VideoFrame frame;
-    frame.width = 64;
-    frame.height = 48;
-    frame.format = PixelFormat::kGray8;
-    frame.pixels.assign(64 * 48, 60);
-    for (int y = 0; y < 16; ++y) {
-      for (int x = 0; x < 24; ++x) frame.pixels[static_cast<size_t>(y) * 64 + x] = 230;
-    }
-    for (int k = 0; k < 3; ++k) writer.Write(frame);
-    writer.Finish();
-    file.Commit();
-  }
+  WriteBlock(stored);
   FrameSourceOptions gray;
   gray.format = PixelFormat::kGray8;
   for (const int turn : {90, 180, 270}) {
     SCOPED_TRACE("rotate=" + std::to_string(turn));
     const fs::path turned = dir.path() / ("turned" + std::to_string(turn) + ".mp4");
     const fs::path shown = dir.path() / ("shown" + std::to_string(turn) + ".gray");
-    const std::string tag = "ffmpeg -nostdin -v error -y -i '" + stored.string() +
-                            "' -c copy -metadata:s:v:0 rotate=" + std::to_string(turn) + " '" +
-                            turned.string() + "'";
-    const std::string show = "ffmpeg -nostdin -v error -y -i '" + turned.string() +
-                             "' -frames:v 1 -f rawvideo -pix_fmt gray '" + shown.string() + "'";
-    ASSERT_EQ(std::system(tag.c_str()), 0) << tag;
-    ASSERT_EQ(std::system(show.c_str()), 0) << show;
+    ASSERT_TRUE(RunFfmpeg("-i '" + stored.string() + "' -c copy -metadata:s:v:0 rotate=" +
+                          std::to_string(turn) + " '" + turned.string() + "'"));
+    ASSERT_TRUE(RunFfmpeg("-i '" + turned.string() + "' -frames:v 1 -f rawvideo -pix_fmt gray '" +
+                          shown.string() + "'"));
     std::ifstream in(shown, std::ios::binary);
     const std::vector<uint8_t> expected((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     auto source = OpenFrameSource(turned.string(), gray);
@@ -144,6 +151,42 @@ TEST(VideoReader, FramesComeUprightAsTheirDisplayMatrixTurnsThem) {
     for (size_t i = 0; i < expected.size(); ++i) difference += std::abs(frame.pixels[i] - expected[i]);
     // A wrong turn moves 384 px of the block by 170 levels: ≥ 42 on average.
     EXPECT_LT(difference / static_cast<double>(expected.size()), 2.0);
+  }
+}
+
+// Pixels that are not square are resampled to square ones, the one dimension stretched:
+// the block (24×16 px of the upright picture) keeps its shape whichever way the stored
+// clip squeezed it, and the report says so.
+TEST(VideoReader, FramesWithPixelsThatAreNotSquareAreResampledToSquareOnes) {
+  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  ScratchDir dir;
+  const fs::path stored = dir.path() / "stored.mp4";
+  WriteBlock(stored);
+  FrameSourceOptions gray;
+  gray.format = PixelFormat::kGray8;
+  struct Squeeze {
+    const char* filter;  // what the anamorphic clip stores
+    int width, height;   // what the reader gives
+  };
+  for (const Squeeze& squeeze : {Squeeze{"scale=48:48,setsar=4/3", 64, 48}, Squeeze{"scale=64:36,setsar=3/4", 64, 48},
+                                 Squeeze{"scale=32:48,setsar=2/1", 64, 48}}) {
+    SCOPED_TRACE(squeeze.filter);
+    const fs::path squeezed = dir.path() / "squeezed.mp4";
+    ASSERT_TRUE(RunFfmpeg("-i '" + stored.string() + "' -vf " + squeeze.filter +
+                          " -c:v libx264 -crf 5 '" + squeezed.string() + "'"));
+    auto source = OpenFrameSource(squeezed.string(), gray);
+    VideoFrame frame;
+    ASSERT_TRUE(source->Next(&frame));
+    ASSERT_EQ(frame.width, squeeze.width);
+    ASSERT_EQ(frame.height, squeeze.height);
+    // The block's extent, where the picture crosses halfway between its levels.
+    int wide = 0, tall = 0;
+    for (int x = 0; x < frame.width; ++x) wide += frame.pixels[static_cast<size_t>(8) * frame.width + x] > 145;
+    for (int y = 0; y < frame.height; ++y) tall += frame.pixels[static_cast<size_t>(y) * frame.width + 8] > 145;
+    EXPECT_NEAR(wide, 24, 1);
+    EXPECT_NEAR(tall, 16, 1);
+    ASSERT_FALSE(source->report().messages.empty());
+    EXPECT_NE(source->report().messages[0].find("not square"), std::string::npos) << source->report().messages[0];
   }
 }
 
