@@ -18,7 +18,8 @@ void FrameConverter::SwsFreer::operator()(SwsContext* context) const { sws_freeC
 FrameConverter::FrameConverter() = default;
 FrameConverter::~FrameConverter() = default;
 
-void SquarePixelSize(int width, int height, int sar_num, int sar_den, int* square_width, int* square_height) {
+void SquarePixelSize(int width, int height, int sar_num, int sar_den, int* square_width,
+                     int* square_height) {
   *square_width = width;
   *square_height = height;
   if (sar_num <= 0 || sar_den <= 0 || sar_num == sar_den) return;
@@ -31,7 +32,8 @@ void SquarePixelSize(int width, int height, int sar_num, int sar_den, int* squar
   }
 }
 
-void FrameConverter::Convert(const AVFrame* frame, PixelFormat format, VideoFrame* out, int width, int height) {
+void FrameConverter::Convert(const AVFrame* frame, PixelFormat format, VideoFrame* out, int width,
+                             int height) {
   const int channels = ChannelCount(format);
   if (width <= 0 || height <= 0) {
     width = frame->width;

@@ -17,7 +17,8 @@ namespace dvm::media {
 // they are tall shows with square pixels: the one dimension stretched (never shrunk, so no
 // detail is lost), rounded to an even number. The size itself when the pixels are square
 // or their shape unknown (a ratio ≤ 0).
-void SquarePixelSize(int width, int height, int sar_num, int sar_den, int* square_width, int* square_height);
+void SquarePixelSize(int width, int height, int sar_num, int sar_den, int* square_width,
+                     int* square_height);
 
 class FrameConverter {
  public:
@@ -29,7 +30,8 @@ class FrameConverter {
   // Resizes out->pixels as needed; sets width, height and format (not index or time).
   // With `width` and `height` given (> 0), the picture is resampled to that size (see
   // SquarePixelSize), else it keeps the frame's own.
-  void Convert(const AVFrame* frame, PixelFormat format, VideoFrame* out, int width = 0, int height = 0);
+  void Convert(const AVFrame* frame, PixelFormat format, VideoFrame* out, int width = 0,
+               int height = 0);
 
  private:
   struct SwsFreer {

@@ -1,5 +1,6 @@
 #include "media/video_reader.h"
 
+#include <algorithm>
 #include <condition_variable>
 #include <cmath>
 #include <cstring>
@@ -21,6 +22,7 @@ extern "C" {
 #include <libavutil/avutil.h>
 #include <libavutil/display.h>
 #include <libavutil/log.h>
+#include <libavutil/pixdesc.h>
 }
 
 namespace dvm::media {
@@ -54,7 +56,8 @@ int DisplayTurnClockwise(const AVStream* stream, std::string* note) {
   return static_cast<int>(quarter) % 4 * 90;
 }
 
-// Turns a packed frame clockwise by 90, 180 or 270° (through `scratch`).
+// Turns a packed frame clockwise by 90, 180 or 270° (through `scratch`): for the formats
+// whose planes TurnPlanes cannot turn.
 void TurnClockwise(int degrees, VideoFrame* frame, std::vector<uint8_t>* scratch) {
   const int w = frame->width, h = frame->height, n = ChannelCount(frame->format);
   scratch->resize(frame->pixels.size());
@@ -81,6 +84,68 @@ void TurnClockwise(int degrees, VideoFrame* frame, std::vector<uint8_t>* scratch
   }
   frame->pixels.swap(*scratch);
   if (degrees != 180) std::swap(frame->width, frame->height);
+}
+
+// Turns a decoded frame clockwise by 90, 180 or 270° plane by plane into `turned` (a
+// buffer of the turned size, the same pixel format and properties), for 8-bit planar YUV
+// whose chroma is subsampled alike both ways (4:2:0, 4:4:4: a quarter turn keeps their
+// format): half the bytes of the BGR picture, and in tiles of 32×32 bytes, so that both
+// planes' rows stay in cache: a third of the BGR turn's time (4K: 4.4 against 13.7 ms).
+// False for any other format (4:2:2 would turn into 4:4:0): the BGR picture is turned
+// instead.
+bool TurnPlanes(int degrees, const AVFrame* frame, AVFrame* turned) {
+  const AVPixFmtDescriptor* desc = av_pix_fmt_desc_get(static_cast<AVPixelFormat>(frame->format));
+  if (desc == nullptr || (desc->flags & AV_PIX_FMT_FLAG_PLANAR) == 0 ||
+      (desc->flags & AV_PIX_FMT_FLAG_RGB) != 0 || desc->nb_components != 3 || desc->comp[0].depth != 8 ||
+      desc->log2_chroma_w != desc->log2_chroma_h) {
+    return false;
+  }
+  const bool quarter = degrees != 180;
+  const int turned_width = quarter ? frame->height : frame->width;
+  const int turned_height = quarter ? frame->width : frame->height;
+  // The buffer is kept from frame to frame (a new one each frame cost page faults).
+  if (turned->buf[0] == nullptr || turned->format != frame->format ||
+      turned->width != turned_width || turned->height != turned_height) {
+    av_frame_unref(turned);
+    turned->format = frame->format;
+    turned->width = turned_width;
+    turned->height = turned_height;
+    if (av_frame_get_buffer(turned, 0) < 0) return false;
+  } else if (av_frame_make_writable(turned) < 0) {
+    return false;
+  }
+  // What the conversion reads besides the pixels.
+  turned->color_range = frame->color_range;
+  turned->colorspace = frame->colorspace;
+  for (int plane = 0; plane < 3; ++plane) {
+    const int shift = plane == 0 ? 0 : desc->log2_chroma_w;
+    const int w = AV_CEIL_RSHIFT(frame->width, shift), h = AV_CEIL_RSHIFT(frame->height, shift);
+    const uint8_t* src = frame->data[plane];
+    uint8_t* dst = turned->data[plane];
+    const int src_stride = frame->linesize[plane], dst_stride = turned->linesize[plane];
+    if (!quarter) {
+      for (int y = 0; y < h; ++y) {
+        const uint8_t* row = src + static_cast<size_t>(y) * src_stride;
+        uint8_t* out = dst + static_cast<size_t>(h - 1 - y) * dst_stride;
+        for (int x = 0; x < w; ++x) out[w - 1 - x] = row[x];
+      }
+      continue;
+    }
+    constexpr int kTile = 32;
+    for (int y0 = 0; y0 < h; y0 += kTile) {
+      for (int x0 = 0; x0 < w; x0 += kTile) {
+        const int y1 = std::min(h, y0 + kTile), x1 = std::min(w, x0 + kTile);
+        for (int x = x0; x < x1; ++x) {
+          // Clockwise (x, y) goes to (h − 1 − y, x); counter-clockwise to (y, w − 1 − x).
+          uint8_t* out = dst + static_cast<size_t>(degrees == 90 ? x : w - 1 - x) * dst_stride;
+          for (int y = y0; y < y1; ++y) {
+            out[degrees == 90 ? h - 1 - y : y] = src[static_cast<size_t>(y) * src_stride + x];
+          }
+        }
+      }
+    }
+  }
+  return true;
 }
 
 // A file, "-" (stdin) or a FIFO, decoded by libavformat/libavcodec.
@@ -127,7 +192,10 @@ class DecodedSource final : public FrameSource {
     if (!turn_note.empty()) AddMessage(&report_, "'" + name_ + "': " + turn_note);
     packet_.reset(av_packet_alloc());
     frame_.reset(av_frame_alloc());
-    if (!packet_ || !frame_) throw std::runtime_error("out of memory opening '" + name_ + "'");
+    turned_.reset(av_frame_alloc());
+    if (!packet_ || !frame_ || !turned_) {
+      throw std::runtime_error("out of memory opening '" + name_ + "'");
+    }
   }
 
   bool Next(VideoFrame* out) override {
@@ -228,8 +296,14 @@ class DecodedSource final : public FrameSource {
                                  " to " + std::to_string(width) + "×" + std::to_string(height) +
                                  ", as shown");
       }
-      converter_.Convert(frame_.get(), format_, out, width, height);
-      if (turn_clockwise_ != 0) TurnClockwise(turn_clockwise_, out, &turn_scratch_);
+      // Turned before converting where the planes allow it (see TurnPlanes), else after.
+      if (turn_clockwise_ != 0 && TurnPlanes(turn_clockwise_, frame_.get(), turned_.get())) {
+        if (turn_clockwise_ != 180) std::swap(width, height);
+        converter_.Convert(turned_.get(), format_, out, width, height);
+      } else {
+        converter_.Convert(frame_.get(), format_, out, width, height);
+        if (turn_clockwise_ != 0) TurnClockwise(turn_clockwise_, out, &turn_scratch_);
+      }
       out->frame_index = index;
       out->pts_ms = pts_ms;
       av_frame_unref(frame_.get());
@@ -270,7 +344,8 @@ class DecodedSource final : public FrameSource {
   FrameConverter converter_;
   int turn_clockwise_ = 0;  // see DisplayTurnClockwise
   bool said_resampled_ = false;  // the report says once that pixels are not square
-  std::vector<uint8_t> turn_scratch_;
+  FramePtr turned_;                   // the decoded frame turned (TurnPlanes)
+  std::vector<uint8_t> turn_scratch_;  // the converted picture turned (TurnClockwise)
   int stream_index_ = -1;
   double time_base_s_ = 0.0;
   double fps_ = 0.0;

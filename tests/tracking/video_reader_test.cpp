@@ -90,8 +90,9 @@ TEST(VideoReader, BgrFramesArePackedRowsOfThreeBytes) {
   EXPECT_NEAR(Mean(frame), 20.0, 2.5);
 }
 
-// A 64×48 gray clip (3 frames) with a bright block in the top-left corner of a grey frame:
-// every turn or stretch moves or reshapes it.
+// A 64×48 clip (3 frames) with a bright pink block (BGR 150, 150, 255; luma 181) in the
+// top-left corner of a dark grey frame (luma 60): every turn or stretch moves or reshapes
+// it, in luma and in chroma.
 void WriteBlock(const fs::path& path) {
   VideoWriterOptions options;
   options.width = 64;
@@ -102,10 +103,15 @@ void WriteBlock(const fs::path& path) {
   VideoFrame frame;
   frame.width = 64;
   frame.height = 48;
-  frame.format = PixelFormat::kGray8;
-  frame.pixels.assign(64 * 48, 60);
+  frame.format = PixelFormat::kBgr24;
+  frame.pixels.assign(64 * 48 * 3, 60);
   for (int y = 0; y < 16; ++y) {
-    for (int x = 0; x < 24; ++x) frame.pixels[static_cast<size_t>(y) * 64 + x] = 230;
+    for (int x = 0; x < 24; ++x) {
+      uint8_t* p = &frame.pixels[(static_cast<size_t>(y) * 64 + x) * 3];
+      p[0] = 150;
+      p[1] = 150;
+      p[2] = 255;
+    }
   }
   for (int k = 0; k < 3; ++k) writer.Write(frame);
   writer.Finish();
@@ -127,30 +133,41 @@ bool RunFfmpeg(const std::string& arguments) {
 TEST(VideoReader, FramesComeUprightAsTheirDisplayMatrixTurnsThem) {
   if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
   ScratchDir dir;
-  const fs::path stored = dir.path() / "stored.mp4";
+  const fs::path stored = dir.path() / "stored.mp4", stored422 = dir.path() / "stored422.mp4";
   WriteBlock(stored);
-  FrameSourceOptions gray;
-  gray.format = PixelFormat::kGray8;
-  for (const int turn : {90, 180, 270}) {
-    SCOPED_TRACE("rotate=" + std::to_string(turn));
+  // 4:2:0 planes are turned before conversion; 4:2:2 ones cannot keep their format, so
+  // their converted picture is turned instead.
+  ASSERT_TRUE(RunFfmpeg("-i '" + stored.string() + "' -c:v libx264 -pix_fmt yuv422p -crf 5 '" +
+                        stored422.string() + "'"));
+  for (const int turn : {90, 180, 270, -90, -180, -270}) {
+    SCOPED_TRACE("rotate=" + std::to_string(std::abs(turn)) + (turn < 0 ? ", 4:2:2" : ", 4:2:0"));
+    const fs::path& source_clip = turn < 0 ? stored422 : stored;
     const fs::path turned = dir.path() / ("turned" + std::to_string(turn) + ".mp4");
-    const fs::path shown = dir.path() / ("shown" + std::to_string(turn) + ".gray");
-    ASSERT_TRUE(RunFfmpeg("-i '" + stored.string() + "' -c copy -metadata:s:v:0 rotate=" +
-                          std::to_string(turn) + " '" + turned.string() + "'"));
-    ASSERT_TRUE(RunFfmpeg("-i '" + turned.string() + "' -frames:v 1 -f rawvideo -pix_fmt gray '" +
-                          shown.string() + "'"));
-    std::ifstream in(shown, std::ios::binary);
-    const std::vector<uint8_t> expected((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    auto source = OpenFrameSource(turned.string(), gray);
-    VideoFrame frame;
-    ASSERT_TRUE(source->Next(&frame));
-    EXPECT_EQ(frame.width, turn == 180 ? 64 : 48);
-    EXPECT_EQ(frame.height, turn == 180 ? 48 : 64);
-    ASSERT_EQ(frame.pixels.size(), expected.size());
-    double difference = 0.0;
-    for (size_t i = 0; i < expected.size(); ++i) difference += std::abs(frame.pixels[i] - expected[i]);
-    // A wrong turn moves 384 px of the block by 170 levels: ≥ 42 on average.
-    EXPECT_LT(difference / static_cast<double>(expected.size()), 2.0);
+    ASSERT_TRUE(RunFfmpeg("-i '" + source_clip.string() + "' -c copy -metadata:s:v:0 rotate=" +
+                          std::to_string(std::abs(turn)) + " '" + turned.string() + "'"));
+    for (const PixelFormat format : {PixelFormat::kGray8, PixelFormat::kBgr24}) {
+      const bool bgr = format == PixelFormat::kBgr24;
+      SCOPED_TRACE(bgr ? "BGR" : "gray");
+      const fs::path shown = dir.path() / "shown.raw";
+      ASSERT_TRUE(RunFfmpeg("-i '" + turned.string() + "' -frames:v 1 -f rawvideo -pix_fmt " +
+                            (bgr ? "bgr24" : "gray") + " '" + shown.string() + "'"));
+      std::ifstream in(shown, std::ios::binary);
+      const std::vector<uint8_t> expected((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      FrameSourceOptions options;
+      options.format = format;
+      auto source = OpenFrameSource(turned.string(), options);
+      VideoFrame frame;
+      ASSERT_TRUE(source->Next(&frame));
+      EXPECT_EQ(frame.width, std::abs(turn) == 180 ? 64 : 48);
+      EXPECT_EQ(frame.height, std::abs(turn) == 180 ? 48 : 64);
+      ASSERT_EQ(frame.pixels.size(), expected.size());
+      double difference = 0.0;
+      for (size_t i = 0; i < expected.size(); ++i) difference += std::abs(frame.pixels[i] - expected[i]);
+      // Measured: 0 (the same pictures, byte for byte). A wrong turn moves the block's 384
+      // px by 121 levels of luma (90–195 in each colour), ≥ 30 on average; a chroma plane
+      // left unturned differs by 4.6.
+      EXPECT_LT(difference / static_cast<double>(expected.size()), 1.0);
+    }
   }
 }
 
@@ -181,8 +198,8 @@ TEST(VideoReader, FramesWithPixelsThatAreNotSquareAreResampledToSquareOnes) {
     ASSERT_EQ(frame.height, squeeze.height);
     // The block's extent, where the picture crosses halfway between its levels.
     int wide = 0, tall = 0;
-    for (int x = 0; x < frame.width; ++x) wide += frame.pixels[static_cast<size_t>(8) * frame.width + x] > 145;
-    for (int y = 0; y < frame.height; ++y) tall += frame.pixels[static_cast<size_t>(y) * frame.width + 8] > 145;
+    for (int x = 0; x < frame.width; ++x) wide += frame.pixels[static_cast<size_t>(8) * frame.width + x] > 120;
+    for (int y = 0; y < frame.height; ++y) tall += frame.pixels[static_cast<size_t>(y) * frame.width + 8] > 120;
     EXPECT_NEAR(wide, 24, 1);
     EXPECT_NEAR(tall, 16, 1);
     ASSERT_FALSE(source->report().messages.empty());
