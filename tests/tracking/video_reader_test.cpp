@@ -28,24 +28,33 @@ namespace fs = std::filesystem;
 using dvm::testing::ScratchDir;
 using dvm::testing::Y4mStream;
 
-// Frames whose gray level encodes their index: 20 + 10 k.
-std::string WriteLevels(const fs::path& path, int frames) {
+// Writes `frames` (all of the first one's size) as an H.264 MP4 at CRF 10 with dvm's writer.
+void WriteClip(const fs::path& path, const std::vector<VideoFrame>& frames) {
   VideoWriterOptions options;
-  options.width = 64;
-  options.height = 48;
+  options.width = frames.front().width;
+  options.height = frames.front().height;
   options.crf = 10;
   io::AtomicFile file(path.string());
   VideoWriter writer(file.stream(), options, nullptr, path.string());
-  VideoFrame frame;
-  frame.width = 64;
-  frame.height = 48;
-  frame.format = PixelFormat::kGray8;
-  for (int k = 0; k < frames; ++k) {
-    frame.pixels.assign(64 * 48, static_cast<uint8_t>(20 + 10 * k));
-    writer.Write(frame);
-  }
+  for (const VideoFrame& frame : frames) writer.Write(frame);
   writer.Finish();
   file.Commit();
+}
+
+VideoFrame GrayFrame(int width, int height, uint8_t level) {
+  VideoFrame frame;
+  frame.width = width;
+  frame.height = height;
+  frame.format = PixelFormat::kGray8;
+  frame.pixels.assign(static_cast<size_t>(width) * height, level);
+  return frame;
+}
+
+// Frames whose gray level encodes their index: 20 + 10 k.
+std::string WriteLevels(const fs::path& path, int frames) {
+  std::vector<VideoFrame> clip;
+  for (int k = 0; k < frames; ++k) clip.push_back(GrayFrame(64, 48, static_cast<uint8_t>(20 + 10 * k)));
+  WriteClip(path, clip);
   return path.string();
 }
 
@@ -94,12 +103,6 @@ TEST(VideoReader, BgrFramesArePackedRowsOfThreeBytes) {
 // top-left corner of a dark grey frame (luma 60): every turn or stretch moves or reshapes
 // it, in luma and in chroma.
 void WriteBlock(const fs::path& path) {
-  VideoWriterOptions options;
-  options.width = 64;
-  options.height = 48;
-  options.crf = 10;
-  io::AtomicFile file(path.string());
-  VideoWriter writer(file.stream(), options, nullptr, path.string());
   VideoFrame frame;
   frame.width = 64;
   frame.height = 48;
@@ -113,9 +116,7 @@ void WriteBlock(const fs::path& path) {
       p[2] = 255;
     }
   }
-  for (int k = 0; k < 3; ++k) writer.Write(frame);
-  writer.Finish();
-  file.Commit();
+  WriteClip(path, {frame, frame, frame});
 }
 
 bool RunFfmpeg(const std::string& arguments) {
@@ -323,24 +324,12 @@ TEST(VideoReader, AnMp4ThroughAPipeWithItsIndexLastSaysHowToReadIt) {
   // whole before the index is needed, and works).
   const std::string file = (dir.path() / "noise.mp4").string();
   {
-    VideoWriterOptions options;
-    options.width = 160;
-    options.height = 120;
-    options.crf = 10;
-    io::AtomicFile out(file);
-    VideoWriter writer(out.stream(), options, nullptr, file);
-    VideoFrame frame;
-    frame.width = 160;
-    frame.height = 120;
-    frame.format = PixelFormat::kGray8;
-    frame.pixels.resize(160 * 120);
+    std::vector<VideoFrame> clip(10, GrayFrame(160, 120, 0));
     uint32_t state = 12345;
-    for (int k = 0; k < 10; ++k) {
+    for (VideoFrame& frame : clip) {
       for (uint8_t& p : frame.pixels) p = static_cast<uint8_t>((state = state * 1664525u + 1013904223u) >> 24);
-      writer.Write(frame);
     }
-    writer.Finish();
-    out.Commit();
+    WriteClip(file, clip);
   }
   ASSERT_GT(fs::file_size(file), 100000u);
   const fs::path fifo = dir.path() / "noise-fifo.mp4";
