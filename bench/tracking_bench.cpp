@@ -212,7 +212,7 @@ void RenderedAccuracy(const fs::path& dir, int frames, int seeds) {
   const bool photo = fs::exists(dvm::render::kSampleFacePhoto);
   std::vector<RenderCase> cases = {
       {40, false, false, 2, 0.6}, {100, false, false, 2, 0.6}, {100, false, true, 6, 1.0}, {160, false, true, 6, 1.2},
-      {240, false, true, 6, 1.5}, {320, false, true, 6, 1.8},
+      {240, false, true, 6, 1.5}, {320, false, true, 6, 1.8}, {400, false, true, 6, 2.0},
   };
   if (photo) {
     // GRID's size on the photo face, still and moving, then the sample corpus' framing.
