@@ -296,6 +296,12 @@ class DecodedSource final : public FrameSource {
                                  " to " + std::to_string(width) + "×" + std::to_string(height) +
                                  ", as shown");
       }
+      if (frame_->interlaced_frame != 0 && !said_interlaced_) {
+        said_interlaced_ = true;
+        AddMessage(&report_, "'" + name_ + "': frames are interlaced and read as they are: a moving " +
+                                 "mouth shows both fields' lines, which the lip fit takes for edges; " +
+                                 "deinterlace first (e.g. ffmpeg -i IN -vf bwdif OUT.mp4)");
+      }
       // Turned before converting where the planes allow it (see TurnPlanes), else after.
       if (turn_clockwise_ != 0 && TurnPlanes(turn_clockwise_, frame_.get(), turned_.get())) {
         if (turn_clockwise_ != 180) std::swap(width, height);
@@ -344,6 +350,7 @@ class DecodedSource final : public FrameSource {
   FrameConverter converter_;
   int turn_clockwise_ = 0;  // see DisplayTurnClockwise
   bool said_resampled_ = false;  // the report says once that pixels are not square
+  bool said_interlaced_ = false;  // … and that frames are interlaced
   FramePtr turned_;                   // the decoded frame turned (TurnPlanes)
   std::vector<uint8_t> turn_scratch_;  // the converted picture turned (TurnClockwise)
   int stream_index_ = -1;

@@ -16,7 +16,8 @@
 // landscape frames and a quarter turn) has them turned so, as ffmpeg does by default; and
 // one whose pixels are not square (DV's 720×576 at 16:15, HDV's 1440×1080 at 4:3) has them
 // resampled to square pixels (the one dimension stretched), so that a mouth's width and
-// height are measured in one unit. The report says so.
+// height are measured in one unit. The report says so. Interlaced frames are read as they
+// are (as ffmpeg does), and the report says that too, with how to deinterlace them.
 //
 // Clock. `pts_ms` is the frame's presentation time on the container's clock, from the
 // stream's own timestamps, never from counting frames:

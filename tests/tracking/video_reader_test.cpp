@@ -208,6 +208,30 @@ TEST(VideoReader, FramesWithPixelsThatAreNotSquareAreResampledToSquareOnes) {
   }
 }
 
+// Interlaced frames are read as they are, as ffmpeg reads them; the report says so and how
+// to deinterlace (a moving mouth's combing reads as edges). A progressive clip says nothing.
+TEST(VideoReader, InterlacedFramesAreReported) {
+  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  ScratchDir dir;
+  const fs::path stored = dir.path() / "stored.mp4", interlaced = dir.path() / "interlaced.mp4";
+  WriteBlock(stored);
+  ASSERT_TRUE(RunFfmpeg("-i '" + stored.string() + "' -vf tinterlace=mode=interleave_top -flags +ildct+ilme " +
+                        "-c:v libx264 -x264-params tff=1 '" + interlaced.string() + "'"));
+  for (const fs::path& clip : {stored, interlaced}) {
+    auto source = OpenFrameSource(clip.string(), FrameSourceOptions{});
+    VideoFrame frame;
+    ASSERT_TRUE(source->Next(&frame)) << clip;
+    const std::vector<std::string>& messages = source->report().messages;
+    if (clip == stored) {
+      EXPECT_TRUE(messages.empty()) << messages.front();
+    } else {
+      ASSERT_EQ(messages.size(), 1u);
+      EXPECT_NE(messages[0].find("interlaced"), std::string::npos) << messages[0];
+      EXPECT_NE(messages[0].find("bwdif"), std::string::npos) << messages[0];
+    }
+  }
+}
+
 TEST(VideoReader, MissingFileNamesIt) {
   try {
     OpenFrameSource("/nonexistent/clip.mp4", FrameSourceOptions{});
