@@ -119,6 +119,8 @@ void WriteBlock(const fs::path& path) {
   WriteClip(path, {frame, frame, frame});
 }
 
+bool HaveFfmpeg() { return std::system("ffmpeg -version > /dev/null 2>&1") == 0; }
+
 bool RunFfmpeg(const std::string& arguments) {
   const std::string command = "ffmpeg -nostdin -v error -y " + arguments;
   const bool ok = std::system(command.c_str()) == 0;
@@ -132,7 +134,7 @@ bool RunFfmpeg(const std::string& arguments) {
 // a face on its side is no frontal face). Each turn's frame is compared with what ffmpeg
 // itself shows for the file (its default autorotation).
 TEST(VideoReader, FramesComeUprightAsTheirDisplayMatrixTurnsThem) {
-  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
   ScratchDir dir;
   const fs::path stored = dir.path() / "stored.mp4", stored422 = dir.path() / "stored422.mp4";
   WriteBlock(stored);
@@ -176,7 +178,7 @@ TEST(VideoReader, FramesComeUprightAsTheirDisplayMatrixTurnsThem) {
 // the block (24×16 px of the upright picture) keeps its shape whichever way the stored
 // clip squeezed it, and the report says so.
 TEST(VideoReader, FramesWithPixelsThatAreNotSquareAreResampledToSquareOnes) {
-  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
   ScratchDir dir;
   const fs::path stored = dir.path() / "stored.mp4";
   WriteBlock(stored);
@@ -211,7 +213,7 @@ TEST(VideoReader, FramesWithPixelsThatAreNotSquareAreResampledToSquareOnes) {
 // Interlaced frames are read as they are, as ffmpeg reads them; the report says so and how
 // to deinterlace (a moving mouth's combing reads as edges). A progressive clip says nothing.
 TEST(VideoReader, InterlacedFramesAreReported) {
-  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
   ScratchDir dir;
   const fs::path stored = dir.path() / "stored.mp4", interlaced = dir.path() / "interlaced.mp4";
   WriteBlock(stored);
