@@ -8,7 +8,7 @@ packages=(
   libopencv-dev opencv-data           # tracking, rendering, plots; face cascade
   libceres-dev libeigen3-dev          # fitting
   libsndfile1-dev                     # audio files (WAV, FLAC, Ogg Vorbis)
-  libavformat-dev libavcodec-dev libavutil-dev libswscale-dev libswresample-dev
+  libavformat-dev libavcodec-dev libavfilter-dev libavutil-dev libswscale-dev libswresample-dev
   libgtest-dev                        # tests
   libcli11-dev                        # command-line parsing (header-only, Debian-kept)
   nlohmann-json3-dev                  # model JSON (header-only, Debian-kept)

@@ -1,4 +1,4 @@
-// dvm track INPUT -o track.csv [--overlay overlay.mp4] [--roi x,y,w,h] [--live]
+// dvm track INPUT -o track.csv [--overlay overlay.mp4] [--roi x,y,w,h] [--deinterlace M] [--live]
 //           [--size WxH] [--fps N]
 
 #include <cstdio>
@@ -30,7 +30,7 @@ void ParseSize(const std::string& text, dvm::media::FrameSourceOptions* source) 
 
 int main(int argc, char** argv) {
   dvm::tracking::TrackVideoOptions options;
-  std::string roi_text, size_text, corners = "tip";
+  std::string roi_text, size_text, corners = "tip", deinterlace = "frames";
   return dvm::app::RunCommand(
       argc, argv, "track",
       "Track the lips in a video with a deformable lip template: width, opening, upper and "
@@ -52,6 +52,12 @@ int main(int argc, char** argv) {
                        "68-point landmark annotations)")
             ->check(CLI::IsMember({"tip", "visible"}))
             ->capture_default_str();
+        app.add_option("--deinterlace", deinterlace,
+                       "interlaced video (DV, broadcast): 'frames' deinterlaced one frame per "
+                       "frame, 'fields' one per field (twice the frame rate), 'off' read as "
+                       "stored; progressive video is never changed")
+            ->check(CLI::IsMember({"frames", "fields", "off"}))
+            ->capture_default_str();
         app.add_flag("--live", options.source.live,
                      "process a pipe or FIFO as it comes, dropping frames when behind "
                      "(cameras always are)");
@@ -69,6 +75,9 @@ int main(int argc, char** argv) {
         }
         if (!size_text.empty()) ParseSize(size_text, &options.source);
         options.corner_tips = corners == "tip";
+        options.source.deinterlace = deinterlace == "fields" ? dvm::media::Deinterlace::kFields
+                                     : deinterlace == "off"  ? dvm::media::Deinterlace::kOff
+                                                             : dvm::media::Deinterlace::kFrames;
         std::string why;
         if (!options.IsValid(&why)) throw dvm::app::UsageError(why);
         options.keep_frames = false;

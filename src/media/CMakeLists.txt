@@ -1,7 +1,8 @@
 # FFmpeg plumbing shared by the media readers and writers (audio, tracking, render).
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale libswresample)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavfilter libavutil libswscale libswresample)
 dvm_add_library(NAME media SOURCES
   av_error.cpp
+  deinterlacer.cpp
   frame_converter.cpp
   v4l2_source.cpp
   video_reader.cpp

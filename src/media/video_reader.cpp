@@ -14,6 +14,7 @@
 
 #include "media/av_error.h"
 #include "media/av_handles.h"
+#include "media/deinterlacer.h"
 #include "media/frame_converter.h"
 
 extern "C" {
@@ -149,7 +150,7 @@ bool TurnPlanes(int degrees, const AVFrame* frame, AVFrame* turned) {
 class DecodedSource final : public FrameSource {
  public:
   DecodedSource(const std::string& input, const FrameSourceOptions& options)
-      : name_(input == "-" ? "stdin" : input), format_(options.format) {
+      : name_(input == "-" ? "stdin" : input), format_(options.format), deinterlace_(options.deinterlace) {
     const std::string url = input == "-" ? "pipe:0" : input;
     AVFormatContext* raw_format = nullptr;
     ThrowIfAvError(avformat_open_input(&raw_format, url.c_str(), nullptr, nullptr),
@@ -180,6 +181,11 @@ class DecodedSource final : public FrameSource {
     const AVRational rate = stream->avg_frame_rate.num > 0 ? stream->avg_frame_rate
                                                            : stream->r_frame_rate;
     fps_ = rate.num > 0 && rate.den > 0 ? av_q2d(rate) : 0.0;
+    // A stream that says it is interlaced gives two pictures a frame with kFields.
+    const AVFieldOrder fields = stream->codecpar->field_order;
+    if (deinterlace_ == Deinterlace::kFields && fields != AV_FIELD_UNKNOWN && fields != AV_FIELD_PROGRESSIVE) {
+      fps_ *= 2.0;
+    }
     if (stream->start_time != AV_NOPTS_VALUE) {
       start_pts_ = stream->start_time;
       have_start_ = true;
@@ -190,15 +196,21 @@ class DecodedSource final : public FrameSource {
     packet_.reset(av_packet_alloc());
     frame_.reset(av_frame_alloc());
     turned_.reset(av_frame_alloc());
-    if (!packet_ || !frame_ || !turned_) {
+    deinterlaced_.reset(av_frame_alloc());
+    if (!packet_ || !frame_ || !turned_ || !deinterlaced_) {
       throw std::runtime_error("out of memory opening '" + name_ + "'");
     }
   }
 
   bool Next(VideoFrame* out) override {
     while (true) {
+      if (ReceiveDeinterlaced(out)) return true;
       if (ReceiveFrame(out)) return true;
-      if (flushed_) return false;
+      if (flushed_) {
+        if (deinterlacer_ == nullptr) return false;
+        deinterlacer_->Flush();  // gives out the frame bwdif held back
+        return ReceiveDeinterlaced(out);
+      }
       FeedPacket();
     }
   }
@@ -212,6 +224,11 @@ class DecodedSource final : public FrameSource {
   bool live() const override { return false; }
 
  private:
+  struct SentFrame {  // a decoded frame sent to bwdif
+    long index;
+    double pts_ms;
+  };
+
   // Sends the next packet of our stream to the decoder (or the flush at the end).
   void FeedPacket() {
     while (true) {
@@ -282,37 +299,103 @@ class DecodedSource final : public FrameSource {
         av_frame_unref(frame_.get());
         continue;
       }
-      const AVRational sar = av_guess_sample_aspect_ratio(format_context_.get(), stream(), frame_.get());
-      int width = 0, height = 0;
-      SquarePixelSize(frame_->width, frame_->height, sar.num, sar.den, &width, &height);
-      if ((width != frame_->width || height != frame_->height) && !said_resampled_) {
-        said_resampled_ = true;
-        AddMessage(&report_, "'" + name_ + "': its pixels are " + std::to_string(sar.num) + ":" +
-                                 std::to_string(sar.den) + ", not square: frames are resampled from " +
-                                 std::to_string(frame_->width) + "×" + std::to_string(frame_->height) +
-                                 " to " + std::to_string(width) + "×" + std::to_string(height) +
-                                 ", as shown");
-      }
       if (frame_->interlaced_frame != 0 && !said_interlaced_) {
         said_interlaced_ = true;
-        AddMessage(&report_, "'" + name_ + "': frames are interlaced and read as they are: a moving " +
-                                 "mouth shows both fields' lines, which the lip fit takes for edges; " +
-                                 "deinterlace first (e.g. ffmpeg -i IN -vf bwdif OUT.mp4)");
+        if (deinterlace_ == Deinterlace::kOff) {
+          AddMessage(&report_, "'" + name_ + "': " + InterlacedNote());
+        } else {
+          deinterlacer_ = std::make_unique<Deinterlacer>(deinterlace_ == Deinterlace::kFields
+                                                             ? Deinterlacer::Rate::kFields
+                                                             : Deinterlacer::Rate::kFrames);
+        }
       }
-      // Turned before converting where the planes allow it (see TurnPlanes), else after.
-      if (turn_clockwise_ != 0 && TurnPlanes(turn_clockwise_, frame_.get(), turned_.get())) {
-        if (turn_clockwise_ != 180) std::swap(width, height);
-        converter_.Convert(turned_.get(), format_, out, width, height);
-      } else {
-        converter_.Convert(frame_.get(), format_, out, width, height);
-        if (turn_clockwise_ != 0) TurnClockwise(turn_clockwise_, out, &turn_scratch_);
+      if (deinterlacer_ != nullptr) {
+        // From the first interlaced frame on, every frame goes through bwdif (which passes
+        // progressive ones as they are), in order; a frame comes out one frame later.
+        frame_->pts = pts != AV_NOPTS_VALUE ? pts : std::llround(pts_ms / 1000.0 / time_base_s_);
+        try {
+          deinterlacer_->Send(frame_.get(), stream()->time_base);
+        } catch (const std::runtime_error& e) {
+          if (!sent_.empty()) throw std::runtime_error("'" + name_ + "': " + e.what());
+          // bwdif cannot take these frames at all (too few rows): as they are, then.
+          AddMessage(&report_, "'" + name_ + "': frames are interlaced, but " + e.what() +
+                                   ": they are read as they are");
+          deinterlacer_.reset();
+          deinterlace_ = Deinterlace::kOff;
+          Deliver(frame_.get(), index, pts_ms, out);
+          av_frame_unref(frame_.get());
+          return true;
+        }
+        av_frame_unref(frame_.get());
+        if (sent_.empty()) AddMessage(&report_, "'" + name_ + "': " + InterlacedNote());
+        sent_.push_back({index, pts_ms});
+        if (ReceiveDeinterlaced(out)) return true;
+        continue;
       }
-      out->frame_index = index;
-      out->pts_ms = pts_ms;
+      Deliver(frame_.get(), index, pts_ms, out);
       av_frame_unref(frame_.get());
-      ++report_.frames_delivered;
       return true;
     }
+  }
+
+  // The next frame bwdif gives out, numbered and timed after the decoded frame it came
+  // from: the last one sent at or before its time (kFields: its second field is the next
+  // number, half a frame later).
+  bool ReceiveDeinterlaced(VideoFrame* out) {
+    if (deinterlacer_ == nullptr || !deinterlacer_->Receive(deinterlaced_.get())) return false;
+    while (sent_.size() > 1 && sent_[1].pts_ms <= DeinterlacedMs(sent_.front()) + 0.01) sent_.pop_front();
+    const SentFrame& from = sent_.front();
+    const double pts_ms = DeinterlacedMs(from);
+    long index = from.index;
+    if (deinterlace_ == Deinterlace::kFields) index = 2 * index + (pts_ms > from.pts_ms + 0.01 ? 1 : 0);
+    Deliver(deinterlaced_.get(), index, pts_ms, out);
+    av_frame_unref(deinterlaced_.get());
+    return true;
+  }
+
+  // The time of the frame just received from bwdif (`from`'s when it has none).
+  double DeinterlacedMs(const SentFrame& from) const {
+    if (deinterlaced_->pts == AV_NOPTS_VALUE) return from.pts_ms;
+    return static_cast<double>(deinterlaced_->pts) * av_q2d(deinterlacer_->time_base()) * 1000.0;
+  }
+
+  // Converts a decoded (or deinterlaced) picture into `out`: square pixels, upright.
+  void Deliver(const AVFrame* picture, long index, double pts_ms, VideoFrame* out) {
+    const AVRational sar = av_guess_sample_aspect_ratio(format_context_.get(), stream(), const_cast<AVFrame*>(picture));
+    int width = 0, height = 0;
+    SquarePixelSize(picture->width, picture->height, sar.num, sar.den, &width, &height);
+    if ((width != picture->width || height != picture->height) && !said_resampled_) {
+      said_resampled_ = true;
+      AddMessage(&report_, "'" + name_ + "': its pixels are " + std::to_string(sar.num) + ":" +
+                               std::to_string(sar.den) + ", not square: frames are resampled from " +
+                               std::to_string(picture->width) + "×" + std::to_string(picture->height) +
+                               " to " + std::to_string(width) + "×" + std::to_string(height) +
+                               ", as shown");
+    }
+    // Turned before converting where the planes allow it (see TurnPlanes), else after.
+    if (turn_clockwise_ != 0 && TurnPlanes(turn_clockwise_, picture, turned_.get())) {
+      if (turn_clockwise_ != 180) std::swap(width, height);
+      converter_.Convert(turned_.get(), format_, out, width, height);
+    } else {
+      converter_.Convert(picture, format_, out, width, height);
+      if (turn_clockwise_ != 0) TurnClockwise(turn_clockwise_, out, &turn_scratch_);
+    }
+    out->frame_index = index;
+    out->pts_ms = pts_ms;
+    ++report_.frames_delivered;
+  }
+
+  std::string InterlacedNote() const {
+    switch (deinterlace_) {
+      case Deinterlace::kFrames:
+        return "frames are interlaced: deinterlaced (bwdif), one frame per frame, at its first field's time";
+      case Deinterlace::kFields:
+        return "frames are interlaced: deinterlaced (bwdif), one frame per field, at twice the frame rate";
+      case Deinterlace::kOff:
+        break;
+    }
+    return "frames are interlaced and read as they are, as asked: a moving mouth shows both fields' "
+           "lines, which the lip fit takes for edges";
   }
 
   // Why not even the first packet of a stream whose header could be read. An MP4 or
@@ -349,6 +432,10 @@ class DecodedSource final : public FrameSource {
   bool said_resampled_ = false;  // the report says once that pixels are not square
   bool said_interlaced_ = false;  // … and that frames are interlaced
   FramePtr turned_;                   // the decoded frame turned (TurnPlanes)
+  Deinterlace deinterlace_;
+  std::unique_ptr<Deinterlacer> deinterlacer_;  // from the first interlaced frame on
+  std::deque<SentFrame> sent_;  // decoded frames sent to bwdif, not yet all given out
+  FramePtr deinterlaced_;
   std::vector<uint8_t> turn_scratch_;  // the converted picture turned (TurnClockwise)
   int stream_index_ = -1;
   double time_base_s_ = 0.0;

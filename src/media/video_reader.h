@@ -16,8 +16,13 @@
 // landscape frames and a quarter turn) has them turned so, as ffmpeg does by default; and
 // one whose pixels are not square (DV's 720×576 at 16:15, HDV's 1440×1080 at 4:3) has them
 // resampled to square pixels (the one dimension stretched), so that a mouth's width and
-// height are measured in one unit. The report says so. Interlaced frames are read as they
-// are (as ffmpeg does), and the report says that too, with how to deinterlace them.
+// height are measured in one unit. The report says so. Interlaced frames (DV, broadcast
+// and older camcorder video) are deinterlaced by libavfilter's bwdif, as `ffmpeg -vf bwdif`
+// does (read as they are, a moving mouth's two fields comb its edges, which the lip fit
+// takes for contours): by default one frame per frame, at its first field's time; with
+// Deinterlace::kFields one per field, at twice the frame rate (`frame_index` then counts
+// fields: 2 × the frame's position, + 1 for its second field); with kOff as they are, as
+// ffmpeg reads them. Only frames flagged interlaced are changed, and the report says so.
 //
 // Clock. `pts_ms` is the frame's presentation time on the container's clock, from the
 // stream's own timestamps, never from counting frames:
@@ -67,11 +72,16 @@ struct VideoFrame {
   PixelFormat format = PixelFormat::kBgr24;
   std::vector<std::uint8_t> pixels;  // height rows of width × ChannelCount(format) bytes
   long frame_index = 0;              // position in the stream, counting skipped frames too
+                                     // (fields with Deinterlace::kFields)
   double pts_ms = 0.0;               // see "Clock" above
 };
 
+// What to do with interlaced frames (see the top of this file).
+enum class Deinterlace { kFrames, kFields, kOff };
+
 struct FrameSourceOptions {
   PixelFormat format = PixelFormat::kBgr24;
+  Deinterlace deinterlace = Deinterlace::kFrames;
   // One decoding thread, so that timing figures compare fairly with `ffmpeg -threads 1`;
   // false lets libavcodec pick its thread count.
   bool single_threaded_decode = true;

@@ -365,6 +365,48 @@ TEST(TrackVideo, MeasuresAClipWithPixelsWiderThanTallInSquarePixels) {
   EXPECT_LT(r->centre_y, 1.0);
 }
 
+// Interlaced video (DV, broadcast, older camcorders) weaves two moments into each frame,
+// its fields 20 ms apart, and a moving mouth's two fields comb its edges. Here 120 px
+// spline mouths drawn as 50 frames a second, woven by ffmpeg into half as many interlaced
+// frames (the top field from the even frames). Read as stored (--deinterlace off), the
+// opening's MAE was 1.42 px and its 99th percentile 8.3 (targets 0.5 and 2), the lower lip
+// 1.03; deinterlaced by bwdif (the default) every target is met at the top field's moment
+// (measured: opening 0.11, p99 0.88, width 0.56), and one frame per field (--deinterlace
+// fields) meets them at every drawn moment (opening 0.15, p99 1.08, width 0.67).
+TEST(TrackVideo, TracksInterlacedVideoAsItsFieldsShowIt) {
+  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  const Rendered r = Render(120.0, DrawStyle::kSplines, 3.0, 1.0, 104, 21);
+  ScratchDir dir;
+  TrackVideoOptions options = WrittenClip(r, dir.path());
+  const fs::path interlaced = dir.path() / "interlaced.mp4";
+  const std::string weave = "ffmpeg -nostdin -v error -y -i '" + options.input +
+                            "' -vf tinterlace=mode=interleave_top -flags +ildct+ilme -c:v libx264 -crf 18 "
+                            "-x264-params tff=1 '" + interlaced.string() + "'";
+  ASSERT_EQ(std::system(weave.c_str()), 0) << weave;
+  options.input = interlaced.string();
+  std::vector<DrawnMouth> top_fields;
+  for (size_t k = 0; k < r.truth.size(); k += 2) top_fields.push_back(r.truth[k]);
+  for (const media::Deinterlace mode : {media::Deinterlace::kOff, media::Deinterlace::kFrames, media::Deinterlace::kFields}) {
+    options.source.deinterlace = mode;
+    const TrackVideoResult result = TrackVideo(options);
+    const bool fields = mode == media::Deinterlace::kFields;
+    const testing::ErrorStats e = testing::CompareWithTruth(fields ? r.truth : top_fields, Tracked(result.track));
+    SCOPED_TRACE(e.Describe());
+    ASSERT_EQ(result.frames, static_cast<long>(fields ? r.truth.size() : top_fields.size()));
+    EXPECT_EQ(e.lost, 0);
+    if (mode == media::Deinterlace::kOff) {
+      EXPECT_GT(e.mae_opening, 0.5);
+      EXPECT_GT(e.p99_opening, 2.0);
+      continue;
+    }
+    EXPECT_LE(e.mae_opening, 0.5);
+    EXPECT_LE(e.p99_opening, 2.0);
+    EXPECT_LE(e.mae_width, 1.0);
+    EXPECT_LE(e.mae_upper, 0.8);
+    EXPECT_LE(e.mae_lower, 0.8);
+  }
+}
+
 // A clear gap's lower edge is read from the colour steps met coming up from the lower lip;
 // the scan started so near the lip's outer edge that at GRID's 40 px that edge's own blur
 // was the first step met, and the whole lower lip read as gap (brbk7n frame 31 by eye:

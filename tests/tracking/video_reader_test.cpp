@@ -210,28 +210,91 @@ TEST(VideoReader, FramesWithPixelsThatAreNotSquareAreResampledToSquareOnes) {
   }
 }
 
-// Interlaced frames are read as they are, as ffmpeg reads them; the report says so and how
-// to deinterlace (a moving mouth's combing reads as edges). A progressive clip says nothing.
-TEST(VideoReader, InterlacedFramesAreReported) {
+// Interlaced frames are deinterlaced by bwdif, as `ffmpeg -vf bwdif` shows them: one frame
+// per frame at its first field's time, or one per field at twice the rate, or (off) as
+// stored; the report says which. Each is compared, frame by frame, with what ffmpeg itself
+// gives for the file. A progressive clip is not touched and says nothing.
+TEST(VideoReader, InterlacedFramesAreDeinterlacedAsFfmpegDeinterlacesThem) {
   if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
   ScratchDir dir;
-  const fs::path stored = dir.path() / "stored.mp4", interlaced = dir.path() / "interlaced.mp4";
-  WriteBlock(stored);
-  ASSERT_TRUE(RunFfmpeg("-i '" + stored.string() + "' -vf tinterlace=mode=interleave_top -flags +ildct+ilme " +
-                        "-c:v libx264 -x264-params tff=1 '" + interlaced.string() + "'"));
-  for (const fs::path& clip : {stored, interlaced}) {
-    auto source = OpenFrameSource(clip.string(), FrameSourceOptions{});
-    VideoFrame frame;
-    ASSERT_TRUE(source->Next(&frame)) << clip;
-    const std::vector<std::string>& messages = source->report().messages;
-    if (clip == stored) {
-      EXPECT_TRUE(messages.empty()) << messages.front();
-    } else {
-      ASSERT_EQ(messages.size(), 1u);
-      EXPECT_NE(messages[0].find("interlaced"), std::string::npos) << messages[0];
-      EXPECT_NE(messages[0].find("bwdif"), std::string::npos) << messages[0];
+  // A block moving 3 px a frame (WriteClip's 25 frames/s), woven into interlaced frames at
+  // half that rate (the top field from the even frames), so that its two fields differ.
+  std::vector<VideoFrame> moving;
+  for (int k = 0; k < 8; ++k) {
+    VideoFrame frame = GrayFrame(64, 48, 60);
+    for (int y = 16; y < 32; ++y) {
+      for (int x = 10 + 3 * k; x < 30 + 3 * k; ++x) frame.pixels[static_cast<size_t>(y) * 64 + x] = 200;
     }
+    moving.push_back(frame);
   }
+  const fs::path progressive = dir.path() / "progressive.mp4", interlaced = dir.path() / "interlaced.mp4";
+  WriteClip(progressive, moving);
+  ASSERT_TRUE(RunFfmpeg("-i '" + progressive.string() + "' -vf tinterlace=mode=interleave_top -flags +ildct+ilme " +
+                        "-c:v libx264 -crf 5 -x264-params tff=1 '" + interlaced.string() + "'"));
+  struct Mode {
+    Deinterlace deinterlace;
+    const char* filter;  // what ffmpeg is asked for the same frames
+    size_t frames;
+    double step_ms;
+    const char* said;
+  };
+  for (const Mode& mode : {Mode{Deinterlace::kFrames, "-vf bwdif=mode=send_frame", 4, 80.0, "one frame per frame"},
+                           Mode{Deinterlace::kFields, "-vf bwdif=mode=send_field", 8, 40.0, "one frame per field"},
+                           Mode{Deinterlace::kOff, "", 4, 80.0, "read as they are"}}) {
+    SCOPED_TRACE(mode.said);
+    const fs::path shown = dir.path() / "shown.raw";
+    ASSERT_TRUE(RunFfmpeg("-i '" + interlaced.string() + "' " + mode.filter + " -f rawvideo -pix_fmt gray '" +
+                          shown.string() + "'"));
+    std::ifstream in(shown, std::ios::binary);
+    const std::vector<uint8_t> expected((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_EQ(expected.size(), mode.frames * 64 * 48);
+    FrameSourceOptions options;
+    options.format = PixelFormat::kGray8;
+    options.deinterlace = mode.deinterlace;
+    auto source = OpenFrameSource(interlaced.string(), options);
+    VideoFrame frame;
+    size_t count = 0;
+    double difference = 0.0, combing = 0.0;
+    while (source->Next(&frame)) {
+      ASSERT_LT(count, mode.frames);
+      EXPECT_EQ(frame.frame_index, static_cast<long>(count));
+      EXPECT_NEAR(frame.pts_ms, mode.step_ms * static_cast<double>(count), 0.01);
+      ASSERT_EQ(frame.pixels.size(), 64u * 48u);
+      for (size_t i = 0; i < frame.pixels.size(); ++i) {
+        difference += std::abs(frame.pixels[i] - expected[count * 64 * 48 + i]);
+      }
+      // Combing: how far each row of the block's band lies from the mean of its neighbours.
+      for (int y = 17; y < 31; ++y) {
+        for (int x = 0; x < 64; ++x) {
+          const auto at = [&](int row) { return static_cast<double>(frame.pixels[static_cast<size_t>(row) * 64 + x]); };
+          combing += std::abs(at(y) - 0.5 * (at(y - 1) + at(y + 1)));
+        }
+      }
+      ++count;
+    }
+    EXPECT_EQ(count, mode.frames);
+    // Measured: 0 (byte for byte what ffmpeg gives) in every mode.
+    EXPECT_LT(difference / static_cast<double>(expected.size()), 0.5);
+    // Measured, grey levels a pixel: 13.1 as stored, 1.1 deinterlaced (either way).
+    const double comb = combing / static_cast<double>(count) / (14 * 64);
+    if (mode.deinterlace == Deinterlace::kOff) {
+      EXPECT_GT(comb, 5.0);
+    } else {
+      EXPECT_LT(comb, 5.0);
+    }
+    const std::vector<std::string>& messages = source->report().messages;
+    ASSERT_EQ(messages.size(), 1u);
+    EXPECT_NE(messages[0].find("interlaced"), std::string::npos) << messages[0];
+    EXPECT_NE(messages[0].find(mode.said), std::string::npos) << messages[0];
+  }
+  FrameSourceOptions fields;
+  fields.deinterlace = Deinterlace::kFields;
+  auto source = OpenFrameSource(progressive.string(), fields);
+  VideoFrame frame;
+  long count = 0;
+  while (source->Next(&frame)) ++count;
+  EXPECT_EQ(count, 8);
+  EXPECT_TRUE(source->report().messages.empty()) << source->report().messages.front();
 }
 
 TEST(VideoReader, MissingFileNamesIt) {

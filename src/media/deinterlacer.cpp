@@ -1,0 +1,93 @@
+#include "media/deinterlacer.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "media/av_error.h"
+
+extern "C" {
+#include <libavfilter/buffersink.h>
+#include <libavfilter/buffersrc.h>
+}
+
+namespace dvm::media {
+
+Deinterlacer::~Deinterlacer() { Free(); }
+
+void Deinterlacer::Free() {
+  avfilter_graph_free(&graph_);  // frees the filters too
+  source_ = nullptr;
+  sink_ = nullptr;
+}
+
+void Deinterlacer::Build(const AVFrame* frame, AVRational time_base) {
+  Free();
+  graph_ = avfilter_graph_alloc();
+  if (graph_ == nullptr) throw std::runtime_error("out of memory setting up the deinterlacer");
+  // One thread, like the decoder: timings compare with `ffmpeg -threads 1`.
+  graph_->nb_threads = 1;
+  const AVRational aspect = frame->sample_aspect_ratio.num > 0 ? frame->sample_aspect_ratio : AVRational{1, 1};
+  const std::string source_args =
+      "video_size=" + std::to_string(frame->width) + "x" + std::to_string(frame->height) +
+      ":pix_fmt=" + std::to_string(frame->format) + ":time_base=" + std::to_string(time_base.num) + "/" +
+      std::to_string(time_base.den) + ":pixel_aspect=" + std::to_string(aspect.num) + "/" +
+      std::to_string(aspect.den);
+  const std::string what = "cannot set up the deinterlacer (bwdif) for " + std::to_string(frame->width) + "×" +
+                           std::to_string(frame->height) + " frames";
+  ThrowIfAvError(avfilter_graph_create_filter(&source_, avfilter_get_by_name("buffer"), "in",
+                                              source_args.c_str(), nullptr, graph_),
+                 what);
+  AVFilterContext* bwdif = nullptr;
+  const char* bwdif_args = rate_ == Rate::kFields ? "mode=send_field:parity=auto:deint=interlaced"
+                                                  : "mode=send_frame:parity=auto:deint=interlaced";
+  ThrowIfAvError(avfilter_graph_create_filter(&bwdif, avfilter_get_by_name("bwdif"), "deinterlace",
+                                              bwdif_args, nullptr, graph_),
+                 what);
+  ThrowIfAvError(avfilter_graph_create_filter(&sink_, avfilter_get_by_name("buffersink"), "out", nullptr,
+                                              nullptr, graph_),
+                 what);
+  ThrowIfAvError(avfilter_link(source_, 0, bwdif, 0), what);
+  ThrowIfAvError(avfilter_link(bwdif, 0, sink_, 0), what);
+  ThrowIfAvError(avfilter_graph_config(graph_, nullptr), what);
+  width_ = frame->width;
+  height_ = frame->height;
+  format_ = frame->format;
+  out_time_base_ = av_buffersink_get_time_base(sink_);
+}
+
+void Deinterlacer::Drain() {
+  if (graph_ == nullptr) return;
+  ThrowIfAvError(av_buffersrc_add_frame_flags(source_, nullptr, 0), "cannot flush the deinterlacer");
+  while (true) {
+    FramePtr frame(av_frame_alloc());
+    if (!frame) throw std::runtime_error("out of memory deinterlacing");
+    if (av_buffersink_get_frame(sink_, frame.get()) < 0) break;
+    ready_.push_back(std::move(frame));
+  }
+}
+
+void Deinterlacer::Send(const AVFrame* frame, AVRational time_base) {
+  if (graph_ == nullptr || frame->width != width_ || frame->height != height_ || frame->format != format_) {
+    Drain();
+    Build(frame, time_base);
+  }
+  ThrowIfAvError(av_buffersrc_add_frame_flags(source_, const_cast<AVFrame*>(frame), AV_BUFFERSRC_FLAG_KEEP_REF),
+                 "cannot deinterlace a frame");
+}
+
+void Deinterlacer::Flush() {
+  Drain();
+  Free();
+}
+
+bool Deinterlacer::Receive(AVFrame* out) {
+  av_frame_unref(out);
+  if (!ready_.empty()) {
+    av_frame_move_ref(out, ready_.front().get());
+    ready_.pop_front();
+    return true;
+  }
+  return sink_ != nullptr && av_buffersink_get_frame(sink_, out) >= 0;
+}
+
+}  // namespace dvm::media
