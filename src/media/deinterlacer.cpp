@@ -12,18 +12,16 @@ extern "C" {
 
 namespace dvm::media {
 
-Deinterlacer::~Deinterlacer() { Free(); }
-
 void Deinterlacer::Free() {
-  avfilter_graph_free(&graph_);  // frees the filters too
+  graph_.reset();
   source_ = nullptr;
   sink_ = nullptr;
 }
 
 void Deinterlacer::Build(const AVFrame* frame, AVRational time_base) {
   Free();
-  graph_ = avfilter_graph_alloc();
-  if (graph_ == nullptr) throw std::runtime_error("out of memory setting up the deinterlacer");
+  graph_.reset(avfilter_graph_alloc());
+  if (!graph_) throw std::runtime_error("out of memory setting up the deinterlacer");
   // One thread, like the decoder: timings compare with `ffmpeg -threads 1`.
   graph_->nb_threads = 1;
   const AVRational aspect = frame->sample_aspect_ratio.num > 0 ? frame->sample_aspect_ratio : AVRational{1, 1};
@@ -35,28 +33,27 @@ void Deinterlacer::Build(const AVFrame* frame, AVRational time_base) {
   const std::string what = "cannot set up the deinterlacer (bwdif) for " + std::to_string(frame->width) + "×" +
                            std::to_string(frame->height) + " frames";
   ThrowIfAvError(avfilter_graph_create_filter(&source_, avfilter_get_by_name("buffer"), "in",
-                                              source_args.c_str(), nullptr, graph_),
+                                              source_args.c_str(), nullptr, graph_.get()),
                  what);
   AVFilterContext* bwdif = nullptr;
   const char* bwdif_args = rate_ == Rate::kFields ? "mode=send_field:parity=auto:deint=interlaced"
                                                   : "mode=send_frame:parity=auto:deint=interlaced";
   ThrowIfAvError(avfilter_graph_create_filter(&bwdif, avfilter_get_by_name("bwdif"), "deinterlace",
-                                              bwdif_args, nullptr, graph_),
+                                              bwdif_args, nullptr, graph_.get()),
                  what);
   ThrowIfAvError(avfilter_graph_create_filter(&sink_, avfilter_get_by_name("buffersink"), "out", nullptr,
-                                              nullptr, graph_),
+                                              nullptr, graph_.get()),
                  what);
   ThrowIfAvError(avfilter_link(source_, 0, bwdif, 0), what);
   ThrowIfAvError(avfilter_link(bwdif, 0, sink_, 0), what);
-  ThrowIfAvError(avfilter_graph_config(graph_, nullptr), what);
+  ThrowIfAvError(avfilter_graph_config(graph_.get(), nullptr), what);
   width_ = frame->width;
   height_ = frame->height;
   format_ = frame->format;
-  out_time_base_ = av_buffersink_get_time_base(sink_);
 }
 
 void Deinterlacer::Drain() {
-  if (graph_ == nullptr) return;
+  if (!graph_) return;
   ThrowIfAvError(av_buffersrc_add_frame_flags(source_, nullptr, 0), "cannot flush the deinterlacer");
   while (true) {
     FramePtr frame(av_frame_alloc());
@@ -67,7 +64,7 @@ void Deinterlacer::Drain() {
 }
 
 void Deinterlacer::Send(const AVFrame* frame, AVRational time_base) {
-  if (graph_ == nullptr || frame->width != width_ || frame->height != height_ || frame->format != format_) {
+  if (!graph_ || frame->width != width_ || frame->height != height_ || frame->format != format_) {
     Drain();
     Build(frame, time_base);
   }

@@ -11,7 +11,7 @@
 //
 //   Deinterlacer deinterlacer(Deinterlacer::Rate::kFrames);
 //   deinterlacer.Send(decoded, stream_time_base);   // throws std::runtime_error if bwdif
-//   while (deinterlacer.Receive(out)) { … out->pts in deinterlacer.time_base() … }
+//   while (deinterlacer.Receive(out)) { … out->opaque is the decoded frame's … }
 //   deinterlacer.Flush();                           // at the end, then Receive the rest
 
 #include <deque>
@@ -19,7 +19,6 @@
 #include "media/av_handles.h"
 
 extern "C" {
-#include <libavfilter/avfilter.h>
 #include <libavutil/rational.h>
 }
 
@@ -30,9 +29,6 @@ class Deinterlacer {
   enum class Rate { kFrames, kFields };
 
   explicit Deinterlacer(Rate rate) : rate_(rate) {}
-  ~Deinterlacer();
-  Deinterlacer(const Deinterlacer&) = delete;
-  Deinterlacer& operator=(const Deinterlacer&) = delete;
 
   // Sends a decoded frame (its pts in `time_base`, which must not change); the frame is
   // referenced, not taken. A frame of another size or pixel format than the last first
@@ -42,9 +38,9 @@ class Deinterlacer {
   // Sends the end of the stream: the filter gives out the frames it held back.
   void Flush();
   // The next deinterlaced frame into `out` (unreferenced first); false when none is ready.
+  // It keeps the properties of the frame it came from, `opaque` among them; its pts is in
+  // bwdif's time base (half the input's), which the reader does not use.
   bool Receive(AVFrame* out);
-  // The time base of the frames Receive() gives (bwdif halves the input's).
-  AVRational time_base() const { return out_time_base_; }
 
  private:
   void Build(const AVFrame* frame, AVRational time_base);
@@ -52,11 +48,10 @@ class Deinterlacer {
   void Free();
 
   Rate rate_;
-  AVFilterGraph* graph_ = nullptr;
-  AVFilterContext* source_ = nullptr;
+  FilterGraphPtr graph_;
+  AVFilterContext* source_ = nullptr;  // filters of graph_, freed with it
   AVFilterContext* sink_ = nullptr;
   int width_ = 0, height_ = 0, format_ = -1;
-  AVRational out_time_base_{1, 1};
   std::deque<FramePtr> ready_;  // given out by a graph that was replaced
 };
 

@@ -181,6 +181,7 @@ class DecodedSource final : public FrameSource {
     const AVRational rate = stream->avg_frame_rate.num > 0 ? stream->avg_frame_rate
                                                            : stream->r_frame_rate;
     fps_ = rate.num > 0 && rate.den > 0 ? av_q2d(rate) : 0.0;
+    frame_ms_ = fps_ > 0.0 ? 1000.0 / fps_ : 40.0;
     // A stream that says it is interlaced gives two pictures a frame with kFields.
     const AVFieldOrder fields = stream->codecpar->field_order;
     if (deinterlace_ == Deinterlace::kFields && fields != AV_FIELD_UNKNOWN && fields != AV_FIELD_PROGRESSIVE) {
@@ -227,6 +228,7 @@ class DecodedSource final : public FrameSource {
   struct SentFrame {  // a decoded frame sent to bwdif
     long index;
     double pts_ms;
+    int given = 0;  // frames bwdif gave out for it so far (two for kFields' fields)
   };
 
   // Sends the next packet of our stream to the decoder (or the flush at the end).
@@ -278,7 +280,7 @@ class DecodedSource final : public FrameSource {
         continue;
       }
       const long index = next_index_++;
-      double pts_ms = last_pts_ms_ + (fps_ > 0 ? 1000.0 / fps_ : 40.0);
+      double pts_ms = last_pts_ms_ + frame_ms_;
       const int64_t pts = frame_->best_effort_timestamp;
       if (pts != AV_NOPTS_VALUE) {
         if (!have_start_) {
@@ -313,6 +315,10 @@ class DecodedSource final : public FrameSource {
         // From the first interlaced frame on, every frame goes through bwdif (which passes
         // progressive ones as they are), in order; a frame comes out one frame later.
         frame_->pts = pts != AV_NOPTS_VALUE ? pts : std::llround(pts_ms / 1000.0 / time_base_s_);
+        // Filters copy `opaque` to what they make of a frame: it names the frame each output
+        // came from, whatever the timestamps do (they restart where MPEG-TS recordings were
+        // joined, and bwdif's second field's time is then wrong).
+        frame_->opaque = reinterpret_cast<void*>(static_cast<intptr_t>(index));
         try {
           deinterlacer_->Send(frame_.get(), stream()->time_base);
         } catch (const std::runtime_error& e) {
@@ -328,7 +334,7 @@ class DecodedSource final : public FrameSource {
         }
         av_frame_unref(frame_.get());
         if (sent_.empty()) AddMessage(&report_, "'" + name_ + "': " + InterlacedNote());
-        sent_.push_back({index, pts_ms});
+        sent_.push_back({index, pts_ms, 0});
         if (ReceiveDeinterlaced(out)) return true;
         continue;
       }
@@ -339,24 +345,28 @@ class DecodedSource final : public FrameSource {
   }
 
   // The next frame bwdif gives out, numbered and timed after the decoded frame it came
-  // from: the last one sent at or before its time (kFields: its second field is the next
-  // number, half a frame later).
+  // from (kFields: a second field is the next number, half a frame later; a progressive
+  // frame gives one).
   bool ReceiveDeinterlaced(VideoFrame* out) {
     if (deinterlacer_ == nullptr || !deinterlacer_->Receive(deinterlaced_.get())) return false;
-    while (sent_.size() > 1 && sent_[1].pts_ms <= DeinterlacedMs(sent_.front()) + 0.01) sent_.pop_front();
-    const SentFrame& from = sent_.front();
-    const double pts_ms = DeinterlacedMs(from);
+    const long from_index = static_cast<long>(reinterpret_cast<intptr_t>(deinterlaced_->opaque));
+    while (sent_.size() > 1 && sent_.front().index != from_index) sent_.pop_front();
+    SentFrame& from = sent_.front();
     long index = from.index;
-    if (deinterlace_ == Deinterlace::kFields) index = 2 * index + (pts_ms > from.pts_ms + 0.01 ? 1 : 0);
+    double pts_ms = from.pts_ms;
+    if (deinterlace_ == Deinterlace::kFields) {
+      index = 2 * from.index + std::min(from.given, 1);
+      if (from.given > 0) {
+        // Half way to the next frame's time, or half a nominal frame where that is not
+        // just after this one (the last frame, joined recordings).
+        const double step_ms = sent_.size() > 1 ? sent_[1].pts_ms - from.pts_ms : 0.0;
+        pts_ms += step_ms > 0.0 && step_ms < 3.0 * frame_ms_ ? 0.5 * step_ms : 0.5 * frame_ms_;
+      }
+    }
+    ++from.given;
     Deliver(deinterlaced_.get(), index, pts_ms, out);
     av_frame_unref(deinterlaced_.get());
     return true;
-  }
-
-  // The time of the frame just received from bwdif (`from`'s when it has none).
-  double DeinterlacedMs(const SentFrame& from) const {
-    if (deinterlaced_->pts == AV_NOPTS_VALUE) return from.pts_ms;
-    return static_cast<double>(deinterlaced_->pts) * av_q2d(deinterlacer_->time_base()) * 1000.0;
   }
 
   // Converts a decoded (or deinterlaced) picture into `out`: square pixels, upright.
@@ -440,6 +450,7 @@ class DecodedSource final : public FrameSource {
   int stream_index_ = -1;
   double time_base_s_ = 0.0;
   double fps_ = 0.0;
+  double frame_ms_ = 40.0;  // nominal frame duration, of stored frames
   int64_t start_pts_ = 0;
   bool have_start_ = false;
   bool flushed_ = false;

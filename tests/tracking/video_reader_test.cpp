@@ -297,6 +297,43 @@ TEST(VideoReader, InterlacedFramesAreDeinterlacedAsFfmpegDeinterlacesThem) {
   EXPECT_TRUE(source->report().messages.empty()) << source->report().messages.front();
 }
 
+// Two interlaced MPEG-TS recordings joined end to end (`cat a.ts b.ts`, as broadcast
+// captures are): the frame size changes, so the deinterlacer starts again, and the
+// timestamps start again. Every frame comes out, in order, numbered and timed after its
+// own frame: 4 + 4 frames, or 8 + 8 fields at half-frame steps.
+TEST(VideoReader, JoinedInterlacedRecordingsKeepEveryFrame) {
+  if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
+  ScratchDir dir;
+  const fs::path joined = dir.path() / "joined.ts";
+  for (const char* size : {"64x48", "80x64"}) {
+    const fs::path part = dir.path() / (std::string(size) + ".ts");
+    ASSERT_TRUE(RunFfmpeg(std::string("-f lavfi -i testsrc=size=") + size + ":rate=25 -t 0.32 " +
+                          "-vf tinterlace=mode=interleave_top -flags +ildct+ilme -c:v libx264 " +
+                          "-x264-params tff=1 -f mpegts '" + part.string() + "'"));
+    std::ifstream in(part, std::ios::binary);
+    std::ofstream(joined, std::ios::binary | std::ios::app) << in.rdbuf();
+  }
+  for (const Deinterlace mode : {Deinterlace::kFrames, Deinterlace::kFields}) {
+    const bool fields = mode == Deinterlace::kFields;
+    SCOPED_TRACE(fields ? "fields" : "frames");
+    FrameSourceOptions options;
+    options.format = PixelFormat::kGray8;
+    options.deinterlace = mode;
+    auto source = OpenFrameSource(joined.string(), options);
+    VideoFrame frame;
+    std::vector<VideoFrame> got;
+    while (source->Next(&frame)) got.push_back(frame);
+    const size_t per_part = fields ? 8 : 4;
+    ASSERT_EQ(got.size(), 2 * per_part);
+    const double first_ms = got[0].pts_ms, step_ms = fields ? 40.0 : 80.0;
+    for (size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].frame_index, static_cast<long>(k));
+      EXPECT_EQ(got[k].width, k < per_part ? 64 : 80);
+      EXPECT_NEAR(got[k].pts_ms, first_ms + step_ms * static_cast<double>(k % per_part), 0.01) << k;
+    }
+  }
+}
+
 TEST(VideoReader, MissingFileNamesIt) {
   try {
     OpenFrameSource("/nonexistent/clip.mp4", FrameSourceOptions{});
