@@ -1,11 +1,13 @@
-// bench_tracking [--accuracy] [--speed] [--live] [--frames N] [--seeds N]
+// bench_tracking [--accuracy] [--interlaced] [--speed] [--live] [--frames N] [--seeds N]
 // bench_tracking --dump WIDTH splines|ellipses NOISE BLUR DIR   (one case, frame by frame;
 //                seed 11, or DVM_BENCH_SEED)
 //
 // Accuracy: drawn mouths (tests/tracking/drawn_mouth.h: ellipses and splines, two noise
 // levels, mouths 40 to 240 px, several seeds), then `dvm render`'s own mouths (plain face
 // and photograph, motion, noise), encoded as H.264 (CRF 23), tracked from the file,
-// compared with the drawn truth; each table ends with the targets.
+// compared with the drawn truth; each table ends with the targets. Interlaced:
+// drawn mouths at 50 frames/s woven by ffmpeg (tinterlace) into half as many interlaced
+// frames, read as stored, deinterlaced one frame per frame and one per field.
 // Speed: every GRID clip, `ffmpeg -threads 1 -i … -f null -` against `TrackVideo`
 // (decode + track + CSV write, one decoding thread) in the same run, best of 3 each.
 // Live: a GRID clip fed into a FIFO by `ffmpeg -re` as y4m, tracked in live mode: work per
@@ -134,6 +136,69 @@ void Accuracy(const fs::path& dir, int frames, int seeds) {
   }
   std::printf("targets: >=100 px: width <= 1.0, opening <= 0.5, upper/lower <= 0.8, p99 opening <= 2, "
               "no lost; 40 px: width <= 1.0, opening <= 0.5; closed ok >= 95 %%\n\n");
+}
+
+// Drawn frames (2 × `frames` of them, "50 frames/s") woven into `frames` interlaced ones
+// (the top field from the even frames), read as `mode` says, against the drawn moments
+// they show: the top field's for one frame per frame, every one for one per field.
+ErrorStats RunInterlaced(const fs::path& dir, const Case& c, dvm::media::Deinterlace mode, unsigned seed,
+                         int frames) {
+  const int width = std::max(160, static_cast<int>(2.4 * c.width_px) & ~1);
+  const int height = std::max(120, static_cast<int>(1.8 * c.width_px) & ~1);
+  const cv::Point2d centre(0.5 * width + 0.37, 0.5 * height - 0.21);
+  const auto truth = dvm::testing::MouthSequence(2 * frames, c.width_px, centre, seed);
+  DrawOptions draw;
+  draw.style = c.style;
+  draw.noise_sigma = c.noise;
+  draw.blur_sigma_px = c.blur;
+  cv::RNG rng(seed * 7919u + 1u);
+  std::vector<cv::Mat> images;
+  for (const auto& m : truth) images.push_back(dvm::testing::DrawMouthFrame(m, draw, cv::Size(width, height), &rng));
+  const fs::path drawn = dir / "drawn.mp4", woven = dir / "woven.mp4";
+  dvm::testing::WriteVideo(drawn.string(), images, 12);
+  const std::string weave = "ffmpeg -nostdin -v error -y -i '" + drawn.string() +
+                            "' -vf tinterlace=mode=interleave_top -flags +ildct+ilme -c:v libx264 -crf 23 "
+                            "-x264-params tff=1 '" + woven.string() + "'";
+  if (std::system(weave.c_str()) != 0) {
+    std::fprintf(stderr, "bench_tracking: failed: %s\n", weave.c_str());
+    std::exit(1);
+  }
+  dvm::tracking::TrackVideoOptions options;
+  options.input = woven.string();
+  options.use_roi = true;
+  const cv::Rect roi = dvm::testing::MouthRoi(centre, c.width_px);
+  options.roi = {roi.x, roi.y, roi.width, roi.height};
+  options.source.deinterlace = mode;
+  const auto result = dvm::tracking::TrackVideo(options);
+  if (mode == dvm::media::Deinterlace::kFields) return dvm::testing::CompareWithTruth(truth, Tracked(result.track));
+  std::vector<dvm::testing::DrawnMouth> top_fields;
+  for (size_t k = 0; k < truth.size(); k += 2) top_fields.push_back(truth[k]);
+  return dvm::testing::CompareWithTruth(top_fields, Tracked(result.track));
+}
+
+void InterlacedAccuracy(const fs::path& dir, int frames, int seeds) {
+  std::printf("accuracy on interlaced video (drawn at 50 frames/s, woven by ffmpeg into %d interlaced "
+              "frames, H.264 CRF 23, %d seeds)\n", frames / 2, seeds);
+  std::printf("%6s %-8s %5s %4s %-7s | %7s %7s %7s %7s %7s %7s | %6s %5s\n", "width", "style", "noise", "blur",
+              "read", "width", "wbias", "opening", "upper", "lower", "p99op", "closed", "lost");
+  using dvm::media::Deinterlace;
+  const std::vector<Case> cases = {{40, DrawStyle::kSplines, 2, 0.6}, {100, DrawStyle::kSplines, 6, 1.0}};
+  for (const Case& c : cases) {
+    for (const Deinterlace mode : {Deinterlace::kOff, Deinterlace::kFrames, Deinterlace::kFields}) {
+      SeedSummary sum;
+      for (int s = 0; s < seeds; ++s) {
+        sum.Add(RunInterlaced(dir, c, mode, 11u + static_cast<unsigned>(s), frames / 2), seeds);
+      }
+      const char* read = mode == Deinterlace::kOff ? "stored" : mode == Deinterlace::kFrames ? "frames" : "fields";
+      std::printf("%6.0f %-8s %5.1f %4.1f %-7s | %7.3f %+7.3f %7.3f %7.3f %7.3f %7.3f | %5.1f%% %5d\n", c.width_px,
+                  "splines", c.noise, c.blur, read, sum.mean.mae_width, sum.mean.mean_signed_width,
+                  sum.mean.mae_opening, sum.mean.mae_upper, sum.mean.mae_lower, sum.worst_p99,
+                  100.0 * sum.worst_closed, sum.mean.lost);
+      std::fflush(stdout);
+    }
+  }
+  std::printf("read: stored = as the file stores them, frames = deinterlaced one frame per frame "
+              "(the default), fields = one per field; targets as above\n\n");
 }
 
 // `dvm render`'s own mouths (render::FaceScene: lip shading, teeth, a tongue, the closed
@@ -371,13 +436,14 @@ void LiveAndMemory(const fs::path& dir) {
 
 int main(int argc, char** argv) {
   dvm::media::SilenceLibavLog();  // x264's banner on every test video would bury the tables
-  bool accuracy = false, speed = false, live = false;
+  bool accuracy = false, interlaced = false, speed = false, live = false;
   std::string dump_dir;
   Case dump_case{};
   int frames = 150, seeds = 3;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--accuracy") accuracy = true;
+    else if (a == "--interlaced") interlaced = true;
     else if (a == "--speed") speed = true;
     else if (a == "--live") live = true;
     else if (a == "--frames" && i + 1 < argc) frames = std::atoi(argv[++i]);
@@ -390,7 +456,8 @@ int main(int argc, char** argv) {
       dump_dir = argv[++i];
     }
     else {
-      std::fprintf(stderr, "usage: bench_tracking [--accuracy] [--speed] [--live] [--frames N] [--seeds N]\n");
+      std::fprintf(stderr, "usage: bench_tracking [--accuracy] [--interlaced] [--speed] [--live] [--frames N] "
+                   "[--seeds N]\n");
       return 2;
     }
   }
@@ -401,12 +468,14 @@ int main(int argc, char** argv) {
     std::printf("%s\n", e.Describe().c_str());
     return 0;
   }
-  if (!accuracy && !speed && !live) accuracy = speed = live = true;
+  if (!accuracy && !interlaced && !speed && !live) accuracy = speed = live = true;
+  interlaced = interlaced || accuracy;
   char pattern[] = "/tmp/dvm_bench_tracking_XXXXXX";
   const fs::path dir = mkdtemp(pattern);
   if (speed) Speed(dir);
   if (live) LiveAndMemory(dir);
   if (accuracy) Accuracy(dir, frames, seeds);
+  if (interlaced) InterlacedAccuracy(dir, frames, seeds);
   if (accuracy) RenderedAccuracy(dir, frames, seeds);
   fs::remove_all(dir);
   return 0;
