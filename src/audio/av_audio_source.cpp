@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "media/av_error.h"
+#include "media/av_time.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -34,8 +35,6 @@ struct FrameFreer {
 struct SwrFreer {
   void operator()(SwrContext* s) const { swr_free(&s); }
 };
-
-double ToMs(int64_t value, AVRational time_base) { return 1000.0 * value * av_q2d(time_base); }
 
 }  // namespace
 
@@ -118,7 +117,7 @@ AudioClip AvAudioSource::ReadAll() {
     if (!have_start) {
       const int64_t pts = f->best_effort_timestamp != AV_NOPTS_VALUE ? f->best_effort_timestamp
                                                                       : stream->start_time;
-      clip.start_ms = pts != AV_NOPTS_VALUE ? ToMs(pts, stream->time_base) : 0.0;
+      clip.start_ms = pts != AV_NOPTS_VALUE ? media::TimestampToMs(pts, stream->time_base) : 0.0;
       have_start = true;
     }
     const int capacity = swr_get_out_samples(state_->resampler.get(), f->nb_samples);
@@ -166,7 +165,7 @@ AudioClip AvAudioSource::ReadAll() {
   // Containers that state a duration in their header let a cut-off file be told from a
   // short one.
   if (stream->duration != AV_NOPTS_VALUE && stream->duration > 0) {
-    const double declared_ms = ToMs(stream->duration, stream->time_base);
+    const double declared_ms = media::TimestampToMs(stream->duration, stream->time_base);
     if (clip.DurationMs() < 0.9 * declared_ms - 100.0) {
       throw std::runtime_error(quoted + " is truncated: its header declares " +
                                std::to_string(std::lround(declared_ms)) + " ms of audio, " +

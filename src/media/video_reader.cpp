@@ -14,6 +14,7 @@
 
 #include "media/av_error.h"
 #include "media/av_handles.h"
+#include "media/av_time.h"
 #include "media/deinterlacer.h"
 #include "media/frame_converter.h"
 
@@ -219,7 +220,7 @@ class DecodedSource final : public FrameSource {
   const FrameSourceReport& report() const override { return report_; }
   double nominal_fps() const override { return fps_; }
   double stream_start_ms() const override {
-    return have_start_ ? static_cast<double>(start_pts_) * time_base_s_ * 1000.0 : 0.0;
+    return have_start_ ? TimestampToMs(start_pts_, stream()->time_base) : 0.0;
   }
   const std::string& name() const override { return name_; }
   bool live() const override { return false; }
@@ -426,7 +427,7 @@ class DecodedSource final : public FrameSource {
   }
 
   AVStream* stream() const { return format_context_->streams[stream_index_]; }
-  double PtsToMs(int64_t pts) const { return static_cast<double>(pts) * time_base_s_ * 1000.0; }
+  double PtsToMs(int64_t pts) const { return TimestampToMs(pts, stream()->time_base); }
   static std::string FormatMs(double ms) {
     return std::to_string(static_cast<long>(std::lround(ms))) + " ms";
   }
