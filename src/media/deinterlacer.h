@@ -10,7 +10,7 @@
 // after the next one went in, and the last after Flush().
 //
 //   Deinterlacer deinterlacer(Deinterlacer::Rate::kFrames);
-//   deinterlacer.Send(decoded, stream_time_base);   // throws std::runtime_error if bwdif
+//   deinterlacer.Send(decoded, stream_time_base);   // throws if bwdif cannot take it
 //   while (deinterlacer.Receive(out)) { … out->opaque is the decoded frame's … }
 //   deinterlacer.Flush();                           // at the end, then Receive the rest
 

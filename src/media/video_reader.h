@@ -27,13 +27,15 @@
 // Clock. `pts_ms` is the frame's presentation time on the container's clock, from the
 // stream's own timestamps, never from counting frames:
 //   pts_ms = best_effort_timestamp × time_base × 1000
-// with the video stream's time_base. This is the clock dvm::audio's readers use
-// (AudioClip::start_ms is the first audio frame's pts × its time base × 1000, and sample i
-// is at start_ms + 1000 i / rate), so audio and video times of one file compare directly.
+// with the video stream's time_base (media/av_time.h: TimestampToMs, one conversion for
+// both readers). This is the clock dvm::audio's readers use (AudioClip::start_ms is the
+// first audio frame's pts × its time base × 1000, and sample i is at start_ms + 1000 i /
+// rate), so audio and video times of one file compare directly.
 // `stream_start_ms()` is the video stream's start_time on that clock (0 for most files,
 // so their first frame is at 0 ms; MPEG-TS and trimmed files start later). A frame
 // without a timestamp gets the previous frame's time plus one nominal frame duration
-// (stream_start_ms() for the first). For V4L2 the clock is the driver's buffer timestamp
+// (stream_start_ms() for the first). A second field (Deinterlace::kFields) is half way to
+// the next frame's time. For V4L2 the clock is the driver's buffer timestamp
 // (CLOCK_MONOTONIC), relative to the first frame captured.
 //
 // Damage. A packet the decoder rejects, or a frame it marks corrupt, is counted in the
