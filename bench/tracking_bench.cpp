@@ -72,26 +72,40 @@ struct SeedSummary {
   }
 };
 
-// With `dump`, prints every frame's truth and track and keeps the video and an overlay.
-ErrorStats RunDrawn(const fs::path& dir, const Case& c, unsigned seed, int frames, bool dump = false) {
+// One seeded run of a case drawn: its truth, its frames and the region to search.
+struct Drawn {
+  std::vector<dvm::testing::DrawnMouth> truth;
+  std::vector<cv::Mat> images;
+  dvm::tracking::MouthRegionPx roi;
+};
+
+Drawn Draw(const Case& c, unsigned seed, int frames) {
   const int width = std::max(160, static_cast<int>(2.4 * c.width_px) & ~1);
   const int height = std::max(120, static_cast<int>(1.8 * c.width_px) & ~1);
   const cv::Point2d centre(0.5 * width + 0.37, 0.5 * height - 0.21);
-  const auto truth = dvm::testing::MouthSequence(frames, c.width_px, centre, seed);
+  Drawn d;
+  d.truth = dvm::testing::MouthSequence(frames, c.width_px, centre, seed);
   DrawOptions draw;
   draw.style = c.style;
   draw.noise_sigma = c.noise;
   draw.blur_sigma_px = c.blur;
   cv::RNG rng(seed * 7919u + 1u);
-  std::vector<cv::Mat> images;
-  for (const auto& m : truth) images.push_back(dvm::testing::DrawMouthFrame(m, draw, cv::Size(width, height), &rng));
+  for (const auto& m : d.truth) d.images.push_back(dvm::testing::DrawMouthFrame(m, draw, cv::Size(width, height), &rng));
+  const cv::Rect roi = dvm::testing::MouthRoi(centre, c.width_px);
+  d.roi = {roi.x, roi.y, roi.width, roi.height};
+  return d;
+}
+
+// With `dump`, prints every frame's truth and track and keeps the video and an overlay.
+ErrorStats RunDrawn(const fs::path& dir, const Case& c, unsigned seed, int frames, bool dump = false) {
+  const Drawn drawn = Draw(c, seed, frames);
+  const auto& truth = drawn.truth;
   const std::string video = (dir / "drawn.mp4").string();
-  dvm::testing::WriteVideo(video, images, 23);
+  dvm::testing::WriteVideo(video, drawn.images, 23);
   dvm::tracking::TrackVideoOptions options;
   options.input = video;
   options.use_roi = true;
-  const cv::Rect roi = dvm::testing::MouthRoi(centre, c.width_px);
-  options.roi = {roi.x, roi.y, roi.width, roi.height};
+  options.roi = drawn.roi;
   if (dump) options.overlay_path = (dir / "drawn_overlay.mp4").string();
   const auto result = dvm::tracking::TrackVideo(options);
   const auto tracked = Tracked(result.track);
@@ -143,19 +157,10 @@ void Accuracy(const fs::path& dir, int frames, int seeds) {
 // they show: the top field's for one frame per frame, every one for one per field.
 ErrorStats RunInterlaced(const fs::path& dir, const Case& c, dvm::media::Deinterlace mode, unsigned seed,
                          int frames) {
-  const int width = std::max(160, static_cast<int>(2.4 * c.width_px) & ~1);
-  const int height = std::max(120, static_cast<int>(1.8 * c.width_px) & ~1);
-  const cv::Point2d centre(0.5 * width + 0.37, 0.5 * height - 0.21);
-  const auto truth = dvm::testing::MouthSequence(2 * frames, c.width_px, centre, seed);
-  DrawOptions draw;
-  draw.style = c.style;
-  draw.noise_sigma = c.noise;
-  draw.blur_sigma_px = c.blur;
-  cv::RNG rng(seed * 7919u + 1u);
-  std::vector<cv::Mat> images;
-  for (const auto& m : truth) images.push_back(dvm::testing::DrawMouthFrame(m, draw, cv::Size(width, height), &rng));
+  const Drawn d = Draw(c, seed, 2 * frames);
+  const auto& truth = d.truth;
   const fs::path drawn = dir / "drawn.mp4", woven = dir / "woven.mp4";
-  dvm::testing::WriteVideo(drawn.string(), images, 12);
+  dvm::testing::WriteVideo(drawn.string(), d.images, 12);
   const std::string weave = "ffmpeg -nostdin -v error -y -i '" + drawn.string() +
                             "' -vf tinterlace=mode=interleave_top -flags +ildct+ilme -c:v libx264 -crf 23 "
                             "-x264-params tff=1 '" + woven.string() + "'";
@@ -166,8 +171,7 @@ ErrorStats RunInterlaced(const fs::path& dir, const Case& c, dvm::media::Deinter
   dvm::tracking::TrackVideoOptions options;
   options.input = woven.string();
   options.use_roi = true;
-  const cv::Rect roi = dvm::testing::MouthRoi(centre, c.width_px);
-  options.roi = {roi.x, roi.y, roi.width, roi.height};
+  options.roi = d.roi;
   options.source.deinterlace = mode;
   const auto result = dvm::tracking::TrackVideo(options);
   if (mode == dvm::media::Deinterlace::kFields) return dvm::testing::CompareWithTruth(truth, Tracked(result.track));
