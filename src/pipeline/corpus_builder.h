@@ -48,8 +48,11 @@
 
 namespace dvm::pipeline {
 
-// Bump when the measuring changes in a way that makes old cache entries wrong.
-inline constexpr const char* kMeasureVersion = "dvm-measure/2";
+// Bump when the measuring changes in a way that makes old cache entries wrong: whenever
+// what `dvm track` writes for a recording changes (the fits, the frames the reader gives
+// and their times) or the segmentation does. 3: interlaced video deinterlaced, exact
+// timestamps, and the tracker's changes since 2.
+inline constexpr const char* kMeasureVersion = "dvm-measure/3";
 
 struct MeasureOptions {
   audio::SegmenterOptions segmenter;
