@@ -183,10 +183,12 @@ class DecodedSource final : public FrameSource {
                                                            : stream->r_frame_rate;
     fps_ = rate.num > 0 && rate.den > 0 ? av_q2d(rate) : 0.0;
     frame_ms_ = fps_ > 0.0 ? 1000.0 / fps_ : 40.0;
-    // A stream that says it is interlaced gives two pictures a frame with kFields.
+    // A stream that says it is interlaced gives two pictures a frame with kFields (one that
+    // does not, from its first interlaced frame: see ReceiveFrame).
     const AVFieldOrder fields = stream->codecpar->field_order;
     if (deinterlace_ == Deinterlace::kFields && fields != AV_FIELD_UNKNOWN && fields != AV_FIELD_PROGRESSIVE) {
       fps_ *= 2.0;
+      fps_doubled_ = true;
     }
     if (stream->start_time != AV_NOPTS_VALUE) {
       start_pts_ = stream->start_time;
@@ -310,6 +312,10 @@ class DecodedSource final : public FrameSource {
           deinterlacer_ = std::make_unique<Deinterlacer>(deinterlace_ == Deinterlace::kFields
                                                              ? Deinterlacer::Rate::kFields
                                                              : Deinterlacer::Rate::kFrames);
+          if (deinterlace_ == Deinterlace::kFields && !fps_doubled_) {
+            fps_ *= 2.0;
+            fps_doubled_ = true;
+          }
         }
       }
       if (deinterlacer_ != nullptr) {
@@ -452,6 +458,7 @@ class DecodedSource final : public FrameSource {
   double time_base_s_ = 0.0;
   double fps_ = 0.0;
   double frame_ms_ = 40.0;  // nominal frame duration, of stored frames
+  bool fps_doubled_ = false;  // fps_ counts fields (Deinterlace::kFields)
   int64_t start_pts_ = 0;
   bool have_start_ = false;
   bool flushed_ = false;

@@ -112,7 +112,8 @@ class FrameSource {
   // std::runtime_error on an unrecoverable read error.
   virtual bool Next(VideoFrame* frame) = 0;
   virtual const FrameSourceReport& report() const = 0;
-  // Nominal frame rate from the container or driver (0 when unknown).
+  // Nominal frame rate from the container or driver (0 when unknown); of fields with
+  // Deinterlace::kFields once they come.
   virtual double nominal_fps() const = 0;
   virtual double stream_start_ms() const = 0;
   // What was opened, for messages ("clip.mp4", "stdin", "v4l2:/dev/video0").

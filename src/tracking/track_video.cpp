@@ -73,7 +73,9 @@ class TrackCsvStream {
 
 class OverlayStream {
  public:
-  OverlayStream(const std::string& path, int crf, double fps) : path_(path), crf_(crf), fps_(fps) {}
+  // At `source`'s frame rate when the first frame comes (one per field, if it gives fields).
+  OverlayStream(const std::string& path, int crf, const media::FrameSource& source)
+      : path_(path), crf_(crf), source_(source) {}
 
   void Add(const media::VideoFrame& frame, const MouthObservation& seen) {
     if (path_.empty()) return;
@@ -101,7 +103,8 @@ class OverlayStream {
     media::VideoWriterOptions options;
     options.width = frame.width & ~1;
     options.height = frame.height & ~1;
-    options.frame_rate = media::FrameRateFromFps(fps_ > 0.0 ? fps_ : 25.0);
+    const double fps = source_.nominal_fps();
+    options.frame_rate = media::FrameRateFromFps(fps > 0.0 ? fps : 25.0);
     options.crf = crf_;
     file_.emplace(path_);
     writer_ = std::make_unique<media::VideoWriter>(file_->stream(), options, nullptr, path_);
@@ -109,7 +112,7 @@ class OverlayStream {
 
   std::string path_;
   int crf_;
-  double fps_;
+  const media::FrameSource& source_;
   std::optional<io::AtomicFile> file_;
   std::unique_ptr<media::VideoWriter> writer_;
   media::VideoFrame canvas_;
@@ -162,7 +165,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   }
   LipTracker tracker(tracker_options);
   TrackCsvStream csv(options.track_path);
-  OverlayStream overlay(options.overlay_path, options.overlay_crf, source->nominal_fps());
+  OverlayStream overlay(options.overlay_path, options.overlay_crf, *source);
 
   TrackVideoResult result;
   result.track = EmptyTrack();

@@ -372,7 +372,8 @@ TEST(TrackVideo, MeasuresAClipWithPixelsWiderThanTallInSquarePixels) {
 // opening's MAE was 1.42 px and its 99th percentile 8.3 (targets 0.5 and 2), the lower lip
 // 1.03; deinterlaced by bwdif (the default) every target is met at the top field's moment
 // (measured: opening 0.11, p99 0.88, width 0.56), and one frame per field (--deinterlace
-// fields) meets them at every drawn moment (opening 0.15, p99 1.08, width 0.67).
+// fields) meets them at every drawn moment (opening 0.15, p99 1.08, width 0.67), its
+// overlay a frame per field.
 TEST(TrackVideo, TracksInterlacedVideoAsItsFieldsShowIt) {
   if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
   const Rendered r = Render(120.0, DrawStyle::kSplines, 3.0, 1.0, 104, 21);
@@ -388,8 +389,9 @@ TEST(TrackVideo, TracksInterlacedVideoAsItsFieldsShowIt) {
   for (size_t k = 0; k < r.truth.size(); k += 2) top_fields.push_back(r.truth[k]);
   for (const media::Deinterlace mode : {media::Deinterlace::kOff, media::Deinterlace::kFrames, media::Deinterlace::kFields}) {
     options.source.deinterlace = mode;
-    const TrackVideoResult result = TrackVideo(options);
     const bool fields = mode == media::Deinterlace::kFields;
+    options.overlay_path = fields ? (dir.path() / "overlay.mp4").string() : "";
+    const TrackVideoResult result = TrackVideo(options);
     const testing::ErrorStats e = testing::CompareWithTruth(fields ? r.truth : top_fields, Tracked(result.track));
     SCOPED_TRACE(e.Describe());
     ASSERT_EQ(result.frames, static_cast<long>(fields ? r.truth.size() : top_fields.size()));
@@ -405,6 +407,14 @@ TEST(TrackVideo, TracksInterlacedVideoAsItsFieldsShowIt) {
     EXPECT_LE(e.mae_upper, 0.8);
     EXPECT_LE(e.mae_lower, 0.8);
   }
+  // The overlay has a frame per field, at twice the interlaced frame rate.
+  auto woven = media::OpenFrameSource(interlaced.string(), media::FrameSourceOptions{});
+  auto overlay = media::OpenFrameSource((dir.path() / "overlay.mp4").string(), media::FrameSourceOptions{});
+  EXPECT_NEAR(overlay->nominal_fps(), 2.0 * woven->nominal_fps(), 0.01);
+  media::VideoFrame frame;
+  size_t count = 0;
+  while (overlay->Next(&frame)) ++count;
+  EXPECT_EQ(count, r.truth.size());
 }
 
 // A clear gap's lower edge is read from the colour steps met coming up from the lower lip;
