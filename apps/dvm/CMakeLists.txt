@@ -16,6 +16,13 @@ function(dvm_add_command)
   dvm_target_defaults(dvm-${ARG_NAME})
 endfunction()
 
+# --deinterlace, for the commands that read video.
+if(TARGET dvm::media)
+  add_library(dvm_app_video STATIC video_options.cpp)
+  target_link_libraries(dvm_app_video PUBLIC dvm_app_common dvm::media)
+  dvm_target_defaults(dvm_app_video)
+endif()
+
 add_library(dvm_app_utterance STATIC utterance_options.cpp)
 target_link_libraries(dvm_app_utterance PUBLIC dvm_app_common dvm::model PRIVATE dvm::io)
 dvm_target_defaults(dvm_app_utterance)

@@ -10,7 +10,7 @@
 #include "pipeline/evaluation_report.h"
 
 int main(int argc, char** argv) {
-  std::string model_path, manifest_path, report_path, cache_dir, roi_text;
+  std::string model_path, manifest_path, report_path, cache_dir, roi_text, deinterlace = "frames";
   int jobs = 1;
   return dvm::app::RunCommand(
       argc, argv, "eval",
@@ -30,10 +30,12 @@ int main(int argc, char** argv) {
             ->check(CLI::Range(1, 256))
             ->capture_default_str();
         dvm::app::AddRoiOption(app, roi_text);
+        dvm::app::AddDeinterlaceOption(app, deinterlace);
       },
       [&] {
         dvm::pipeline::BuildOptions build;
         dvm::app::ApplyRoi(roi_text, &build.measure);
+        build.measure.deinterlace = dvm::app::DeinterlaceMode(deinterlace);
         dvm::media::SilenceLibavLog();
         const auto model = dvm::io::ReadModel(model_path);
         const auto manifest = dvm::pipeline::ReadManifest(manifest_path);

@@ -36,6 +36,7 @@ void AddTrainOptions(CLI::App& app, TrainCliOptions& options) {
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   AddRoiOption(app, options.roi);
+  AddDeinterlaceOption(app, options.deinterlace);
 }
 
 void AddRoiOption(CLI::App& app, std::string& roi_text) {
@@ -54,6 +55,11 @@ void ApplyRoi(const std::string& roi_text, pipeline::MeasureOptions* measure) {
   }
   measure->use_roi = true;
   measure->roi = roi;
+}
+
+void ApplyMeasureOptions(const TrainCliOptions& options, pipeline::MeasureOptions* measure) {
+  ApplyRoi(options.roi, measure);
+  measure->deinterlace = DeinterlaceMode(options.deinterlace);
 }
 
 pipeline::BuildResult BuildAndReport(const std::string& command, const pipeline::Manifest& manifest,

@@ -8,6 +8,7 @@
 #include "fit/staged_fitter.h"
 #include "pipeline/corpus_builder.h"
 #include "pipeline/manifest.h"
+#include "video_options.h"
 
 namespace dvm::app {
 
@@ -21,15 +22,18 @@ struct TrainCliOptions {
   bool strict = false;
   int jobs = 1;
   std::string roi;
+  std::string deinterlace = "frames";
 };
 
-// --solver, --robust, --joint/--no-joint, --start, --strict, --jobs, --roi.
+// --solver, --robust, --joint/--no-joint, --start, --strict, --jobs, --roi, --deinterlace.
 void AddTrainOptions(CLI::App& app, TrainCliOptions& options);
 
 // --roi x,y,w,h: where the tracker searches the mouth instead of below a detected face.
 void AddRoiOption(CLI::App& app, std::string& roi_text);
 // Sets measure.use_roi and measure.roi from the text (empty: leaves them); UsageError.
 void ApplyRoi(const std::string& roi_text, pipeline::MeasureOptions* measure);
+// Sets how `measure` reads the videos from --roi and --deinterlace; UsageError.
+void ApplyMeasureOptions(const TrainCliOptions& options, pipeline::MeasureOptions* measure);
 
 // The exit-status paragraph of --help for train and batch.
 extern const char* const kBadLinesHelp;

@@ -7,6 +7,7 @@
 
 #include "command_main.h"
 #include "tracking/track_video.h"
+#include "video_options.h"
 
 namespace {
 
@@ -52,12 +53,7 @@ int main(int argc, char** argv) {
                        "68-point landmark annotations)")
             ->check(CLI::IsMember({"tip", "visible"}))
             ->capture_default_str();
-        app.add_option("--deinterlace", deinterlace,
-                       "interlaced video (DV, broadcast): 'frames' deinterlaced one frame per "
-                       "frame, 'fields' one per field (twice the frame rate), 'off' read as "
-                       "stored; progressive video is never changed")
-            ->check(CLI::IsMember({"frames", "fields", "off"}))
-            ->capture_default_str();
+        dvm::app::AddDeinterlaceOption(app, deinterlace);
         app.add_flag("--live", options.source.live,
                      "process a pipe or FIFO as it comes, dropping frames when behind "
                      "(cameras always are)");
@@ -75,9 +71,7 @@ int main(int argc, char** argv) {
         }
         if (!size_text.empty()) ParseSize(size_text, &options.source);
         options.corner_tips = corners == "tip";
-        options.source.deinterlace = deinterlace == "fields" ? dvm::media::Deinterlace::kFields
-                                     : deinterlace == "off"  ? dvm::media::Deinterlace::kOff
-                                                             : dvm::media::Deinterlace::kFrames;
+        options.source.deinterlace = dvm::app::DeinterlaceMode(deinterlace);
         std::string why;
         if (!options.IsValid(&why)) throw dvm::app::UsageError(why);
         options.keep_frames = false;

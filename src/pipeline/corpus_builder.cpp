@@ -229,6 +229,7 @@ std::string MeasureOptions::Fingerprint() const {
     f += " roi " + std::to_string(roi.x) + "," + std::to_string(roi.y) + "," +
          std::to_string(roi.width) + "," + std::to_string(roi.height);
   }
+  f += " deinterlace " + std::to_string(static_cast<int>(deinterlace));
   return f;
 }
 
@@ -244,6 +245,7 @@ Measurement MeasureVideo(const ManifestEntry& entry, const MeasureOptions& optio
   track.input = path;
   track.use_roi = options.use_roi;
   track.roi = options.roi;
+  track.source.deinterlace = options.deinterlace;
   track.keep_frames = true;
   const tracking::TrackVideoResult tracked = tracking::TrackVideo(track);
   if (tracked.frames == 0) throw std::invalid_argument("'" + path + "': the video has no frames");

@@ -58,6 +58,9 @@ struct MeasureOptions {
   audio::SegmenterOptions segmenter;
   bool use_roi = false;  // search the mouth in roi instead of below a detected face
   tracking::MouthRegionPx roi;
+  // Interlaced video: deinterlaced per frame (default) or per field (twice the frame rate,
+  // twice the time resolution of the curves the model learns from), or read as stored.
+  media::Deinterlace deinterlace = media::Deinterlace::kFrames;
   // What the cache key must include besides the content: version and options.
   std::string Fingerprint() const;
 };

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -130,6 +131,38 @@ TEST_F(VideoCorpus, BadLinesAreReportedAndTheGoodOnesUsed) {
     EXPECT_NE(r.bad_lines[k].reason.find(expect[k]), std::string::npos) << r.bad_lines[k].reason;
   }
   EXPECT_NE(r.bad_lines[1].reason.find("no face"), std::string::npos) << r.bad_lines[1].reason;
+}
+
+// An interlaced recording (a rendered one woven by ffmpeg into half as many interlaced
+// frames, its sound kept) is deinterlaced one frame per frame by default, and one per
+// field when asked: twice the curve samples, half the time between them, on the same
+// clock; the two are cached apart.
+TEST_F(VideoCorpus, InterlacedVideosAreMeasuredPerFieldWhenAsked) {
+  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  const std::string d = Corpus();
+  const std::string weave = "ffmpeg -nostdin -v error -y -i '" + d + "/final_a1.mp4' -vf tinterlace=mode=interleave_top "
+                            "-flags +ildct+ilme -c:v libx264 -crf 18 -x264-params tff=1 -c:a copy '" + d + "/woven_a1.mp4'";
+  ASSERT_EQ(std::system(weave.c_str()), 0) << weave;
+  io::WriteFileAtomically(d + "/woven.tsv", "woven_a1.mp4\ta1\n");
+  const pipeline::Manifest manifest = ReadManifest(d + "/woven.tsv");
+  dvm::testing::TempDir cache;
+  BuildOptions frames;
+  frames.cache_dir = cache.path().string();
+  BuildOptions fields = frames;
+  fields.measure.deinterlace = media::Deinterlace::kFields;
+  EXPECT_NE(frames.measure.Fingerprint(), fields.measure.Fingerprint());
+  const BuildResult per_frame = BuildCorpus(manifest, frames);
+  const BuildResult per_field = BuildCorpus(manifest, fields);
+  ASSERT_EQ(per_frame.used, 1) << (per_frame.bad_lines.empty() ? "" : per_frame.bad_lines[0].reason);
+  ASSERT_EQ(per_field.used, 1) << (per_field.bad_lines.empty() ? "" : per_field.bad_lines[0].reason);
+  EXPECT_EQ(per_field.measured, 1);  // not the per-frame entry from the cache
+  const std::vector<double>& a = per_frame.corpus.recordings[0].times_ms;
+  const std::vector<double>& b = per_field.corpus.recordings[0].times_ms;
+  ASSERT_GE(a.size(), 4u);
+  ASSERT_EQ(b.size(), 2 * a.size());
+  EXPECT_NEAR(b[1] - b[0], 0.5 * (a[1] - a[0]), 1e-6);
+  EXPECT_DOUBLE_EQ(b[0], a[0]);
+  EXPECT_GT(per_field.corpus.recordings[0].ValidCount(), static_cast<long>(per_frame.corpus.recordings[0].ValidCount()));
 }
 
 TEST_F(VideoCorpus, CacheResumesRerunsOnlyWhatIsMissingAndGivesTheSameCorpus) {
