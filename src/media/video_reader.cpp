@@ -508,7 +508,10 @@ class LiveSource final : public FrameSource {
   }
 
   const FrameSourceReport& report() const override { return report_; }
-  double nominal_fps() const override { return fps_; }
+  double nominal_fps() const override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return fps_;  // the inner source's as of its last frame (fields: see Deinterlace)
+  }
   double stream_start_ms() const override { return start_ms_; }
   const std::string& name() const override { return name_; }
   bool live() const override { return true; }
@@ -531,6 +534,7 @@ class LiveSource final : public FrameSource {
         }
         queue_.push_back(std::move(frame));
         inner_report_ = inner_->report();
+        fps_ = inner_->nominal_fps();
         changed_.notify_all();
       }
     } catch (...) {
@@ -548,7 +552,7 @@ class LiveSource final : public FrameSource {
   std::string name_;
   double fps_;
   double start_ms_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<VideoFrame> queue_;
   VideoFrame spare_;
