@@ -36,44 +36,55 @@ void AddMessage(FrameSourceReport* report, std::string message) {
   if (report->messages.size() < kMaxMessages) report->messages.push_back(std::move(message));
 }
 
-// How far a player turns the stream's frames clockwise for display, from its display
-// matrix (what a phone writes for a portrait recording: landscape frames and a quarter
-// turn), as ffmpeg's own autorotation reads it: 0, 90, 180 or 270. A turn that is not a
-// multiple of 90° (to within 1°) is left out, and said so in `note`.
-int DisplayTurnClockwise(const AVStream* stream, std::string* note) {
+// How a player shows the stream's stored frames, from its display matrix: a quarter turn
+// for a phone's portrait recording (landscape frames), a mirror for some front cameras.
+// One of the eight axis-aligned orientations, as where a stored pixel (x, y) of a w×h
+// frame is shown: with `swap` at (flip_x ? h−1−y : y, flip_y ? w−1−x : x), else at
+// (flip_x ? w−1−x : x, flip_y ? h−1−y : y). So a clockwise quarter turn is {swap, flip_x},
+// a half turn {flip_x, flip_y}, a mirror {flip_x}.
+struct Orientation {
+  bool swap = false, flip_x = false, flip_y = false;
+  bool upright() const { return !swap && !flip_x && !flip_y; }
+};
+
+// The orientation ffmpeg's autorotation shows the frames in: the display matrix's 2×2 part
+// [m0 m1; m3 m4], scaled to unit columns, read as the nearest of the eight (checked against
+// ffmpeg 5.1 for every turn and mirror). A matrix that is not within 1° of one of them is
+// left out, and said so in `note`.
+Orientation DisplayOrientation(const AVStream* stream, std::string* note) {
   size_t size = 0;
   const uint8_t* data = av_stream_get_side_data(stream, AV_PKT_DATA_DISPLAYMATRIX, &size);
-  if (data == nullptr || size < 9 * sizeof(int32_t)) return 0;
+  if (data == nullptr || size < 9 * sizeof(int32_t)) return {};
   int32_t matrix[9];
   std::memcpy(matrix, data, sizeof(matrix));
+  const double a = matrix[0] / 65536.0, b = matrix[1] / 65536.0, c = matrix[3] / 65536.0, d = matrix[4] / 65536.0;
+  const double first = std::hypot(a, c), second = std::hypot(b, d);
+  if (!(first > 0.0 && second > 0.0)) return {};
+  const double tolerance = std::sin(M_PI / 180.0);
+  if (std::abs(b) / second < tolerance && std::abs(c) / first < tolerance) return {false, a < 0.0, d < 0.0};
+  if (std::abs(a) / first < tolerance && std::abs(d) / second < tolerance) return {true, c < 0.0, b < 0.0};
   double turn = -av_display_rotation_get(matrix);  // counter-clockwise → clockwise
-  if (!std::isfinite(turn)) return 0;
-  turn -= 360.0 * std::floor(turn / 360.0 + 0.9 / 360.0);  // [−0.9, 359.1)
-  const double quarter = std::round(turn / 90.0);
-  if (std::abs(turn - 90.0 * quarter) > 1.0) {
-    *note = "its display matrix turns frames by " + std::to_string(std::lround(turn)) +
-            "°, not a multiple of 90°: frames are read as stored";
-    return 0;
-  }
-  return static_cast<int>(quarter) % 4 * 90;
+  turn -= 360.0 * std::floor(turn / 360.0);
+  *note = "its display matrix turns frames by " + std::to_string(std::lround(turn)) +
+          "°, not a multiple of 90°: frames are read as stored";
+  return {};
 }
 
-// Turns one plane of `w`×`h` pixels of kBytes each clockwise by 90, 180 or 270° from `src`
-// into `dst` (rows `src_stride` and `dst_stride` bytes apart). Quarter turns go in tiles of
-// 64×64 pixels, so that both planes' rows stay in cache (4K, one byte a pixel: 3.0 ms
-// against 5.4 ms row by row; three bytes: 8.5 against 13.7).
+// Shows one plane of `w`×`h` pixels of kBytes each as `o` says, from `src` into `dst`
+// (rows `src_stride` and `dst_stride` bytes apart). With `swap` in tiles of 64×64 pixels,
+// so that both planes' rows stay in cache (4K, one byte a pixel: 3.0 ms against 5.4 ms row
+// by row; three bytes: 8.5 against 13.7).
 template <int kBytes>
-void TurnPlane(int degrees, int w, int h, const uint8_t* src, int src_stride, uint8_t* dst,
-               int dst_stride) {
+void OrientPlane(Orientation o, int w, int h, const uint8_t* src, int src_stride, uint8_t* dst, int dst_stride) {
   auto copy = [](const uint8_t* from, uint8_t* to) {
-    for (int c = 0; c < kBytes; ++c) to[c] = from[c];
+    for (int k = 0; k < kBytes; ++k) to[k] = from[k];
   };
-  if (degrees == 180) {
+  if (!o.swap) {
     for (int y = 0; y < h; ++y) {
       const uint8_t* row = src + static_cast<size_t>(y) * src_stride;
-      uint8_t* out = dst + static_cast<size_t>(h - 1 - y) * dst_stride;
+      uint8_t* out = dst + static_cast<size_t>(o.flip_y ? h - 1 - y : y) * dst_stride;
       for (int x = 0; x < w; ++x) {
-        copy(row + static_cast<size_t>(x) * kBytes, out + static_cast<size_t>(w - 1 - x) * kBytes);
+        copy(row + static_cast<size_t>(x) * kBytes, out + static_cast<size_t>(o.flip_x ? w - 1 - x : x) * kBytes);
       }
     }
     return;
@@ -83,66 +94,63 @@ void TurnPlane(int degrees, int w, int h, const uint8_t* src, int src_stride, ui
     for (int x0 = 0; x0 < w; x0 += kTile) {
       const int y1 = std::min(h, y0 + kTile), x1 = std::min(w, x0 + kTile);
       for (int x = x0; x < x1; ++x) {
-        // Clockwise (x, y) goes to (h − 1 − y, x); counter-clockwise to (y, w − 1 − x).
-        uint8_t* out = dst + static_cast<size_t>(degrees == 90 ? x : w - 1 - x) * dst_stride;
+        // Stored (x, y) is shown at column (flip_x ? h − 1 − y : y), row (flip_y ? w − 1 − x : x).
+        uint8_t* out = dst + static_cast<size_t>(o.flip_y ? w - 1 - x : x) * dst_stride;
         for (int y = y0; y < y1; ++y) {
           copy(src + static_cast<size_t>(y) * src_stride + static_cast<size_t>(x) * kBytes,
-               out + static_cast<size_t>(degrees == 90 ? h - 1 - y : y) * kBytes);
+               out + static_cast<size_t>(o.flip_x ? h - 1 - y : y) * kBytes);
         }
       }
     }
   }
 }
 
-// Turns a packed frame clockwise by 90, 180 or 270° (through `scratch`): for the formats
-// whose planes TurnPlanes cannot turn.
-void TurnClockwise(int degrees, VideoFrame* frame, std::vector<uint8_t>* scratch) {
+// Shows a packed frame as `o` says (through `scratch`): for the formats whose planes
+// OrientPlanes cannot take.
+void Orient(Orientation o, VideoFrame* frame, std::vector<uint8_t>* scratch) {
   const int w = frame->width, h = frame->height, n = ChannelCount(frame->format);
-  const int out_w = degrees == 180 ? w : h;
+  const int out_w = o.swap ? h : w;
   scratch->resize(frame->pixels.size());
   if (n == 3) {
-    TurnPlane<3>(degrees, w, h, frame->pixels.data(), w * 3, scratch->data(), out_w * 3);
+    OrientPlane<3>(o, w, h, frame->pixels.data(), w * 3, scratch->data(), out_w * 3);
   } else {
-    TurnPlane<1>(degrees, w, h, frame->pixels.data(), w, scratch->data(), out_w);
+    OrientPlane<1>(o, w, h, frame->pixels.data(), w, scratch->data(), out_w);
   }
   frame->pixels.swap(*scratch);
-  if (degrees != 180) std::swap(frame->width, frame->height);
+  if (o.swap) std::swap(frame->width, frame->height);
 }
 
-// Turns a decoded frame clockwise by 90, 180 or 270° plane by plane into `turned` (a
-// buffer of the turned size, the same pixel format and properties), for 8-bit planar YUV
-// whose chroma is subsampled alike both ways (4:2:0, 4:4:4: a quarter turn keeps their
-// format): half the bytes of the BGR picture. False for any other format (4:2:2 would
-// turn into 4:4:0): the BGR picture is turned instead.
-bool TurnPlanes(int degrees, const AVFrame* frame, AVFrame* turned) {
+// Shows a decoded frame as `o` says, plane by plane, into `shown` (a buffer of the shown
+// size, the same pixel format and properties), for 8-bit planar YUV: half the bytes of
+// the BGR picture. A swap needs chroma subsampled alike both ways (4:2:0, 4:4:4; 4:2:2
+// would turn into 4:4:0). False for any other format: the BGR picture is oriented instead.
+bool OrientPlanes(Orientation o, const AVFrame* frame, AVFrame* shown) {
   const AVPixFmtDescriptor* desc = av_pix_fmt_desc_get(static_cast<AVPixelFormat>(frame->format));
   if (desc == nullptr || (desc->flags & AV_PIX_FMT_FLAG_PLANAR) == 0 ||
       (desc->flags & AV_PIX_FMT_FLAG_RGB) != 0 || desc->nb_components != 3 || desc->comp[0].depth != 8 ||
-      desc->log2_chroma_w != desc->log2_chroma_h) {
+      (o.swap && desc->log2_chroma_w != desc->log2_chroma_h)) {
     return false;
   }
-  const bool quarter = degrees != 180;
-  const int turned_width = quarter ? frame->height : frame->width;
-  const int turned_height = quarter ? frame->width : frame->height;
+  const int shown_width = o.swap ? frame->height : frame->width;
+  const int shown_height = o.swap ? frame->width : frame->height;
   // The buffer is kept from frame to frame (a new one each frame cost page faults).
-  if (turned->buf[0] == nullptr || turned->format != frame->format ||
-      turned->width != turned_width || turned->height != turned_height) {
-    av_frame_unref(turned);
-    turned->format = frame->format;
-    turned->width = turned_width;
-    turned->height = turned_height;
-    if (av_frame_get_buffer(turned, 0) < 0) return false;
-  } else if (av_frame_make_writable(turned) < 0) {
+  if (shown->buf[0] == nullptr || shown->format != frame->format ||
+      shown->width != shown_width || shown->height != shown_height) {
+    av_frame_unref(shown);
+    shown->format = frame->format;
+    shown->width = shown_width;
+    shown->height = shown_height;
+    if (av_frame_get_buffer(shown, 0) < 0) return false;
+  } else if (av_frame_make_writable(shown) < 0) {
     return false;
   }
   // What the conversion reads besides the pixels.
-  turned->color_range = frame->color_range;
-  turned->colorspace = frame->colorspace;
+  shown->color_range = frame->color_range;
+  shown->colorspace = frame->colorspace;
   for (int plane = 0; plane < 3; ++plane) {
-    const int shift = plane == 0 ? 0 : desc->log2_chroma_w;
-    const int w = AV_CEIL_RSHIFT(frame->width, shift), h = AV_CEIL_RSHIFT(frame->height, shift);
-    TurnPlane<1>(degrees, w, h, frame->data[plane], frame->linesize[plane], turned->data[plane],
-                 turned->linesize[plane]);
+    const int w = AV_CEIL_RSHIFT(frame->width, plane == 0 ? 0 : desc->log2_chroma_w);
+    const int h = AV_CEIL_RSHIFT(frame->height, plane == 0 ? 0 : desc->log2_chroma_h);
+    OrientPlane<1>(o, w, h, frame->data[plane], frame->linesize[plane], shown->data[plane], shown->linesize[plane]);
   }
   return true;
 }
@@ -195,13 +203,13 @@ class DecodedSource final : public FrameSource {
       have_start_ = true;
     }
     std::string turn_note;
-    turn_clockwise_ = DisplayTurnClockwise(stream, &turn_note);
+    orientation_ = DisplayOrientation(stream, &turn_note);
     if (!turn_note.empty()) AddMessage(&report_, "'" + name_ + "': " + turn_note);
     packet_.reset(av_packet_alloc());
     frame_.reset(av_frame_alloc());
-    turned_.reset(av_frame_alloc());
+    shown_.reset(av_frame_alloc());
     deinterlaced_.reset(av_frame_alloc());
-    if (!packet_ || !frame_ || !turned_ || !deinterlaced_) {
+    if (!packet_ || !frame_ || !shown_ || !deinterlaced_) {
       throw std::runtime_error("out of memory opening '" + name_ + "'");
     }
   }
@@ -389,13 +397,13 @@ class DecodedSource final : public FrameSource {
                                " to " + std::to_string(width) + "×" + std::to_string(height) +
                                ", as shown");
     }
-    // Turned before converting where the planes allow it (see TurnPlanes), else after.
-    if (turn_clockwise_ != 0 && TurnPlanes(turn_clockwise_, picture, turned_.get())) {
-      if (turn_clockwise_ != 180) std::swap(width, height);
-      converter_.Convert(turned_.get(), format_, out, width, height);
+    // Oriented before converting where the planes allow it (see OrientPlanes), else after.
+    if (!orientation_.upright() && OrientPlanes(orientation_, picture, shown_.get())) {
+      if (orientation_.swap) std::swap(width, height);
+      converter_.Convert(shown_.get(), format_, out, width, height);
     } else {
       converter_.Convert(picture, format_, out, width, height);
-      if (turn_clockwise_ != 0) TurnClockwise(turn_clockwise_, out, &turn_scratch_);
+      if (!orientation_.upright()) Orient(orientation_, out, &orient_scratch_);
     }
     out->frame_index = index;
     out->pts_ms = pts_ms;
@@ -445,15 +453,15 @@ class DecodedSource final : public FrameSource {
   PacketPtr packet_;
   FramePtr frame_;
   FrameConverter converter_;
-  int turn_clockwise_ = 0;  // see DisplayTurnClockwise
+  Orientation orientation_;  // see DisplayOrientation
   bool said_resampled_ = false;  // the report says once that pixels are not square
   bool said_interlaced_ = false;  // … and that frames are interlaced
-  FramePtr turned_;                   // the decoded frame turned (TurnPlanes)
+  FramePtr shown_;  // the decoded frame oriented (OrientPlanes)
   Deinterlace deinterlace_;
   std::unique_ptr<Deinterlacer> deinterlacer_;  // from the first interlaced frame on
   std::deque<SentFrame> sent_;  // decoded frames sent to bwdif, not yet all given out
   FramePtr deinterlaced_;
-  std::vector<uint8_t> turn_scratch_;  // the converted picture turned (TurnClockwise)
+  std::vector<uint8_t> orient_scratch_;  // the converted picture oriented (Orient)
   int stream_index_ = -1;
   double time_base_s_ = 0.0;
   double fps_ = 0.0;

@@ -13,7 +13,8 @@
 // Frames come out as plain bytes (no OpenCV types here): BGR (3 bytes a pixel) or gray,
 // rows packed (stride = width × channels), upright as a player shows them: a file whose
 // display matrix turns its frames by a multiple of 90° (phones record portrait video as
-// landscape frames and a quarter turn) has them turned so, as ffmpeg does by default; and
+// landscape frames and a quarter turn), or mirrors them, has them shown so, as ffmpeg does
+// by default (any other angle is reported and read as stored); and
 // one whose pixels are not square (DV's 720×576 at 16:15, HDV's 1440×1080 at 4:3) has them
 // resampled to square pixels (the one dimension stretched), so that a mouth's width and
 // height are measured in one unit. The report says so. Interlaced frames (DV, broadcast

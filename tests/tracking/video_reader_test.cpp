@@ -19,6 +19,11 @@
 
 #include "io/atomic_file.h"
 #include "media/video_writer.h"
+
+extern "C" {
+#include <libavformat/avformat.h>
+#include <libavutil/display.h>
+}
 #include "tracking/video_fixtures.h"
 
 namespace dvm::media {
@@ -170,6 +175,103 @@ TEST(VideoReader, FramesComeUprightAsTheirDisplayMatrixTurnsThem) {
       // px by 121 levels of luma (90–195 in each colour), ≥ 30 on average; a chroma plane
       // left unturned differs by 4.6.
       EXPECT_LT(difference / static_cast<double>(expected.size()), 1.0);
+    }
+  }
+}
+
+// Copies the video stream of `in` into the MP4 `out` with a display matrix turning it by
+// `rotation_deg` counter-clockwise and mirroring it (av_display_matrix_flip), as some front
+// cameras tag their recordings; ffmpeg 5.1's command line cannot write a mirror.
+bool WriteWithDisplayMatrix(const fs::path& in_path, const fs::path& out_path, double rotation_deg, bool hflip,
+                            bool vflip) {
+  AVFormatContext* in = nullptr;
+  if (avformat_open_input(&in, in_path.c_str(), nullptr, nullptr) < 0) return false;
+  bool ok = avformat_find_stream_info(in, nullptr) >= 0;
+  const int video = ok ? av_find_best_stream(in, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0) : -1;
+  AVFormatContext* out = nullptr;
+  ok = video >= 0 && avformat_alloc_output_context2(&out, nullptr, "mp4", out_path.c_str()) >= 0;
+  AVStream* stream = ok ? avformat_new_stream(out, nullptr) : nullptr;
+  ok = stream != nullptr && avcodec_parameters_copy(stream->codecpar, in->streams[video]->codecpar) >= 0;
+  if (ok) {
+    stream->codecpar->codec_tag = 0;
+    stream->time_base = in->streams[video]->time_base;
+    auto* matrix = reinterpret_cast<int32_t*>(
+        av_stream_new_side_data(stream, AV_PKT_DATA_DISPLAYMATRIX, 9 * sizeof(int32_t)));
+    ok = matrix != nullptr;
+    if (ok) {
+      av_display_rotation_set(matrix, rotation_deg);
+      av_display_matrix_flip(matrix, hflip ? 1 : 0, vflip ? 1 : 0);
+    }
+  }
+  ok = ok && avio_open(&out->pb, out_path.c_str(), AVIO_FLAG_WRITE) >= 0 && avformat_write_header(out, nullptr) >= 0;
+  AVPacket* packet = av_packet_alloc();
+  while (ok && av_read_frame(in, packet) >= 0) {
+    if (packet->stream_index == video) {
+      packet->stream_index = 0;
+      av_packet_rescale_ts(packet, in->streams[video]->time_base, stream->time_base);
+      ok = av_interleaved_write_frame(out, packet) >= 0;
+    }
+    av_packet_unref(packet);
+  }
+  av_packet_free(&packet);
+  if (ok) ok = av_write_trailer(out) >= 0;
+  if (out != nullptr) {
+    if (out->pb != nullptr) avio_closep(&out->pb);
+    avformat_free_context(out);
+  }
+  avformat_close_input(&in);
+  return ok;
+}
+
+// The first frame of `clip` as ffmpeg itself shows it, in `format`.
+std::vector<uint8_t> ShownByFfmpeg(const fs::path& clip, PixelFormat format, const fs::path& scratch) {
+  const bool bgr = format == PixelFormat::kBgr24;
+  if (!RunFfmpeg("-i '" + clip.string() + "' -frames:v 1 -f rawvideo -pix_fmt " + (bgr ? "bgr24" : "gray") + " '" +
+                 scratch.string() + "'")) {
+    return {};
+  }
+  std::ifstream in(scratch, std::ios::binary);
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// A display matrix may mirror as well as turn (some front cameras tag their recordings so).
+// Read as a turn alone, a mirror came out turned upside down (av_display_rotation_get
+// reads a plain mirror as 180°): GRID's bbaf2n so tagged tracked with its lips swapped,
+// upper 11.4 px and lower 5.6 for the clip's 5.6 and 10.6. Every turn with and without a
+// mirror is compared with what ffmpeg itself shows for the file.
+TEST(VideoReader, FramesComeAsTheirDisplayMatrixMirrorsThem) {
+  if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
+  ScratchDir dir;
+  const fs::path stored = dir.path() / "stored.mp4", stored422 = dir.path() / "stored422.mp4";
+  WriteBlock(stored);
+  ASSERT_TRUE(RunFfmpeg("-i '" + stored.string() + "' -c:v libx264 -pix_fmt yuv422p -crf 5 '" +
+                        stored422.string() + "'"));
+  for (const fs::path& source_clip : {stored, stored422}) {
+    for (const double rotation : {0.0, 90.0, 180.0, 270.0}) {
+      for (const bool hflip : {false, true}) {
+        for (const bool vflip : {false, true}) {
+          SCOPED_TRACE(source_clip.filename().string() + " rotation " + std::to_string(rotation) +
+                       (hflip ? " hflip" : "") + (vflip ? " vflip" : ""));
+          const fs::path tagged = dir.path() / "tagged.mp4";
+          ASSERT_TRUE(WriteWithDisplayMatrix(source_clip, tagged, rotation, hflip, vflip));
+          for (const PixelFormat format : {PixelFormat::kGray8, PixelFormat::kBgr24}) {
+            const std::vector<uint8_t> expected = ShownByFfmpeg(tagged, format, dir.path() / "shown.raw");
+            FrameSourceOptions options;
+            options.format = format;
+            auto source = OpenFrameSource(tagged.string(), options);
+            VideoFrame frame;
+            ASSERT_TRUE(source->Next(&frame));
+            const bool quarter = rotation == 90.0 || rotation == 270.0;
+            EXPECT_EQ(frame.width, quarter ? 48 : 64);
+            ASSERT_EQ(frame.pixels.size(), expected.size());
+            double difference = 0.0;
+            for (size_t i = 0; i < expected.size(); ++i) difference += std::abs(frame.pixels[i] - expected[i]);
+            // Measured: 0 in all 64 (byte for byte what ffmpeg shows); read as turns alone, the
+            // 32 mirrored ones differed by 30–31 levels on average.
+            EXPECT_LT(difference / static_cast<double>(expected.size()), 1.0);
+          }
+        }
+      }
     }
   }
 }
