@@ -133,6 +133,38 @@ bool RunFfmpeg(const std::string& arguments) {
   return ok;
 }
 
+// The block clip in 4:2:0 (WriteBlock) and in 4:2:2: 4:2:0 planes are turned before
+// conversion, 4:2:2 ones cannot keep their format through a quarter turn, so their
+// converted picture is turned instead.
+bool WriteBlocks(const fs::path& yuv420, const fs::path& yuv422) {
+  WriteBlock(yuv420);
+  return RunFfmpeg("-i '" + yuv420.string() + "' -c:v libx264 -pix_fmt yuv422p -crf 5 '" + yuv422.string() + "'");
+}
+
+// The first frame of `clip`, gray and BGR, against what ffmpeg itself shows for the file
+// (its default autorotation): the block's 64×48 stored frame, or 48×64 when `quarter`.
+void ExpectReadAsFfmpegShows(const fs::path& clip, const fs::path& scratch, bool quarter) {
+  for (const PixelFormat format : {PixelFormat::kGray8, PixelFormat::kBgr24}) {
+    const bool bgr = format == PixelFormat::kBgr24;
+    SCOPED_TRACE(bgr ? "BGR" : "gray");
+    ASSERT_TRUE(RunFfmpeg("-i '" + clip.string() + "' -frames:v 1 -f rawvideo -pix_fmt " +
+                          (bgr ? "bgr24" : "gray") + " '" + scratch.string() + "'"));
+    std::ifstream in(scratch, std::ios::binary);
+    const std::vector<uint8_t> expected((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    FrameSourceOptions options;
+    options.format = format;
+    auto source = OpenFrameSource(clip.string(), options);
+    VideoFrame frame;
+    ASSERT_TRUE(source->Next(&frame));
+    EXPECT_EQ(frame.width, quarter ? 48 : 64);
+    EXPECT_EQ(frame.height, quarter ? 64 : 48);
+    ASSERT_EQ(frame.pixels.size(), expected.size());
+    double difference = 0.0;
+    for (size_t i = 0; i < expected.size(); ++i) difference += std::abs(frame.pixels[i] - expected[i]);
+    EXPECT_LT(difference / static_cast<double>(expected.size()), 1.0);
+  }
+}
+
 // Phones record portrait video as landscape frames with a display matrix that turns them
 // a quarter; players and ffmpeg show them upright, and the tracker must see them so (a GRID
 // clip stored on its side, its display matrix turning it back, was lost on all 75 frames:
@@ -142,40 +174,17 @@ TEST(VideoReader, FramesComeUprightAsTheirDisplayMatrixTurnsThem) {
   if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
   ScratchDir dir;
   const fs::path stored = dir.path() / "stored.mp4", stored422 = dir.path() / "stored422.mp4";
-  WriteBlock(stored);
-  // 4:2:0 planes are turned before conversion; 4:2:2 ones cannot keep their format, so
-  // their converted picture is turned instead.
-  ASSERT_TRUE(RunFfmpeg("-i '" + stored.string() + "' -c:v libx264 -pix_fmt yuv422p -crf 5 '" +
-                        stored422.string() + "'"));
+  ASSERT_TRUE(WriteBlocks(stored, stored422));
   for (const int turn : {90, 180, 270, -90, -180, -270}) {
     SCOPED_TRACE("rotate=" + std::to_string(std::abs(turn)) + (turn < 0 ? ", 4:2:2" : ", 4:2:0"));
     const fs::path& source_clip = turn < 0 ? stored422 : stored;
     const fs::path turned = dir.path() / ("turned" + std::to_string(turn) + ".mp4");
     ASSERT_TRUE(RunFfmpeg("-i '" + source_clip.string() + "' -c copy -metadata:s:v:0 rotate=" +
                           std::to_string(std::abs(turn)) + " '" + turned.string() + "'"));
-    for (const PixelFormat format : {PixelFormat::kGray8, PixelFormat::kBgr24}) {
-      const bool bgr = format == PixelFormat::kBgr24;
-      SCOPED_TRACE(bgr ? "BGR" : "gray");
-      const fs::path shown = dir.path() / "shown.raw";
-      ASSERT_TRUE(RunFfmpeg("-i '" + turned.string() + "' -frames:v 1 -f rawvideo -pix_fmt " +
-                            (bgr ? "bgr24" : "gray") + " '" + shown.string() + "'"));
-      std::ifstream in(shown, std::ios::binary);
-      const std::vector<uint8_t> expected((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      FrameSourceOptions options;
-      options.format = format;
-      auto source = OpenFrameSource(turned.string(), options);
-      VideoFrame frame;
-      ASSERT_TRUE(source->Next(&frame));
-      EXPECT_EQ(frame.width, std::abs(turn) == 180 ? 64 : 48);
-      EXPECT_EQ(frame.height, std::abs(turn) == 180 ? 48 : 64);
-      ASSERT_EQ(frame.pixels.size(), expected.size());
-      double difference = 0.0;
-      for (size_t i = 0; i < expected.size(); ++i) difference += std::abs(frame.pixels[i] - expected[i]);
-      // Measured: 0 (the same pictures, byte for byte). A wrong turn moves the block's 384
-      // px by 121 levels of luma (90–195 in each colour), ≥ 30 on average; a chroma plane
-      // left unturned differs by 4.6.
-      EXPECT_LT(difference / static_cast<double>(expected.size()), 1.0);
-    }
+    // Measured: 0 (the same pictures, byte for byte). A wrong turn moves the block's 384 px
+    // by 121 levels of luma (90–195 in each colour), ≥ 30 on average; a chroma plane left
+    // unturned differs by 4.6.
+    ExpectReadAsFfmpegShows(turned, dir.path() / "shown.raw", std::abs(turn) != 180);
   }
 }
 
@@ -223,17 +232,6 @@ bool WriteWithDisplayMatrix(const fs::path& in_path, const fs::path& out_path, d
   return ok;
 }
 
-// The first frame of `clip` as ffmpeg itself shows it, in `format`.
-std::vector<uint8_t> ShownByFfmpeg(const fs::path& clip, PixelFormat format, const fs::path& scratch) {
-  const bool bgr = format == PixelFormat::kBgr24;
-  if (!RunFfmpeg("-i '" + clip.string() + "' -frames:v 1 -f rawvideo -pix_fmt " + (bgr ? "bgr24" : "gray") + " '" +
-                 scratch.string() + "'")) {
-    return {};
-  }
-  std::ifstream in(scratch, std::ios::binary);
-  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 // A display matrix may mirror as well as turn (some front cameras tag their recordings so).
 // Read as a turn alone, a mirror came out turned upside down (av_display_rotation_get
 // reads a plain mirror as 180°): GRID's bbaf2n so tagged tracked with its lips swapped,
@@ -243,9 +241,7 @@ TEST(VideoReader, FramesComeAsTheirDisplayMatrixMirrorsThem) {
   if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
   ScratchDir dir;
   const fs::path stored = dir.path() / "stored.mp4", stored422 = dir.path() / "stored422.mp4";
-  WriteBlock(stored);
-  ASSERT_TRUE(RunFfmpeg("-i '" + stored.string() + "' -c:v libx264 -pix_fmt yuv422p -crf 5 '" +
-                        stored422.string() + "'"));
+  ASSERT_TRUE(WriteBlocks(stored, stored422));
   for (const fs::path& source_clip : {stored, stored422}) {
     for (const double rotation : {0.0, 90.0, 180.0, 270.0}) {
       for (const bool hflip : {false, true}) {
@@ -254,22 +250,9 @@ TEST(VideoReader, FramesComeAsTheirDisplayMatrixMirrorsThem) {
                        (hflip ? " hflip" : "") + (vflip ? " vflip" : ""));
           const fs::path tagged = dir.path() / "tagged.mp4";
           ASSERT_TRUE(WriteWithDisplayMatrix(source_clip, tagged, rotation, hflip, vflip));
-          for (const PixelFormat format : {PixelFormat::kGray8, PixelFormat::kBgr24}) {
-            const std::vector<uint8_t> expected = ShownByFfmpeg(tagged, format, dir.path() / "shown.raw");
-            FrameSourceOptions options;
-            options.format = format;
-            auto source = OpenFrameSource(tagged.string(), options);
-            VideoFrame frame;
-            ASSERT_TRUE(source->Next(&frame));
-            const bool quarter = rotation == 90.0 || rotation == 270.0;
-            EXPECT_EQ(frame.width, quarter ? 48 : 64);
-            ASSERT_EQ(frame.pixels.size(), expected.size());
-            double difference = 0.0;
-            for (size_t i = 0; i < expected.size(); ++i) difference += std::abs(frame.pixels[i] - expected[i]);
-            // Measured: 0 in all 64 (byte for byte what ffmpeg shows); read as turns alone, the
-            // 32 mirrored ones differed by 30–31 levels on average.
-            EXPECT_LT(difference / static_cast<double>(expected.size()), 1.0);
-          }
+          // Measured: 0 in all 64 (byte for byte what ffmpeg shows); read as turns alone, the
+          // 32 mirrored ones differed by 30–31 levels on average.
+          ExpectReadAsFfmpegShows(tagged, dir.path() / "shown.raw", rotation == 90.0 || rotation == 270.0);
         }
       }
     }
