@@ -186,18 +186,14 @@ class DecodedSource final : public FrameSource {
     ThrowIfAvError(avcodec_open2(codec_context_.get(), codec, nullptr),
                    "cannot open the " + std::string(codec->name) + " decoder for '" + name_ +
                        "'");
-    time_base_s_ = av_q2d(stream->time_base);
     const AVRational rate = stream->avg_frame_rate.num > 0 ? stream->avg_frame_rate
                                                            : stream->r_frame_rate;
     fps_ = rate.num > 0 && rate.den > 0 ? av_q2d(rate) : 0.0;
-    frame_ms_ = fps_ > 0.0 ? 1000.0 / fps_ : 40.0;
     // A stream that says it is interlaced gives two pictures a frame with kFields (one that
     // does not, from its first interlaced frame: see ReceiveFrame).
     const AVFieldOrder fields = stream->codecpar->field_order;
-    if (deinterlace_ == Deinterlace::kFields && fields != AV_FIELD_UNKNOWN && fields != AV_FIELD_PROGRESSIVE) {
-      fps_ *= 2.0;
-      fps_doubled_ = true;
-    }
+    gives_fields_ = deinterlace_ == Deinterlace::kFields && fields != AV_FIELD_UNKNOWN &&
+                    fields != AV_FIELD_PROGRESSIVE;
     if (stream->start_time != AV_NOPTS_VALUE) {
       start_pts_ = stream->start_time;
       have_start_ = true;
@@ -228,7 +224,7 @@ class DecodedSource final : public FrameSource {
   }
 
   const FrameSourceReport& report() const override { return report_; }
-  double nominal_fps() const override { return fps_; }
+  double nominal_fps() const override { return gives_fields_ ? 2.0 * fps_ : fps_; }
   double stream_start_ms() const override {
     return have_start_ ? TimestampToMs(start_pts_, stream()->time_base) : 0.0;
   }
@@ -291,7 +287,7 @@ class DecodedSource final : public FrameSource {
         continue;
       }
       const long index = next_index_++;
-      double pts_ms = last_pts_ms_ + frame_ms_;
+      double pts_ms = last_pts_ms_ + FrameMs();
       const int64_t pts = frame_->best_effort_timestamp;
       if (pts != AV_NOPTS_VALUE) {
         if (!have_start_) {
@@ -320,16 +316,13 @@ class DecodedSource final : public FrameSource {
           deinterlacer_ = std::make_unique<Deinterlacer>(deinterlace_ == Deinterlace::kFields
                                                              ? Deinterlacer::Rate::kFields
                                                              : Deinterlacer::Rate::kFrames);
-          if (deinterlace_ == Deinterlace::kFields && !fps_doubled_) {
-            fps_ *= 2.0;
-            fps_doubled_ = true;
-          }
+          gives_fields_ = deinterlace_ == Deinterlace::kFields;
         }
       }
       if (deinterlacer_ != nullptr) {
         // From the first interlaced frame on, every frame goes through bwdif (which passes
         // progressive ones as they are), in order; a frame comes out one frame later.
-        frame_->pts = pts != AV_NOPTS_VALUE ? pts : std::llround(pts_ms / 1000.0 / time_base_s_);
+        frame_->pts = pts != AV_NOPTS_VALUE ? pts : std::llround(pts_ms / 1000.0 / av_q2d(stream()->time_base));
         // Filters copy `opaque` to what they make of a frame: it names the frame each output
         // came from, whatever the timestamps do (they restart where MPEG-TS recordings were
         // joined, and bwdif's second field's time is then wrong).
@@ -375,7 +368,7 @@ class DecodedSource final : public FrameSource {
         // Half way to the next frame's time, or half a nominal frame where that is not
         // just after this one (the last frame, joined recordings).
         const double step_ms = sent_.size() > 1 ? sent_[1].pts_ms - from.pts_ms : 0.0;
-        pts_ms += step_ms > 0.0 && step_ms < 3.0 * frame_ms_ ? 0.5 * step_ms : 0.5 * frame_ms_;
+        pts_ms += step_ms > 0.0 && step_ms < 3.0 * FrameMs() ? 0.5 * step_ms : 0.5 * FrameMs();
       }
     }
     ++from.given;
@@ -441,6 +434,8 @@ class DecodedSource final : public FrameSource {
   }
 
   AVStream* stream() const { return format_context_->streams[stream_index_]; }
+  // A stored frame's nominal duration (40 ms when the stream gives no rate).
+  double FrameMs() const { return fps_ > 0.0 ? 1000.0 / fps_ : 40.0; }
   double PtsToMs(int64_t pts) const { return TimestampToMs(pts, stream()->time_base); }
   static std::string FormatMs(double ms) {
     return std::to_string(static_cast<long>(std::lround(ms))) + " ms";
@@ -463,10 +458,8 @@ class DecodedSource final : public FrameSource {
   FramePtr deinterlaced_;
   std::vector<uint8_t> orient_scratch_;  // the converted picture oriented (Orient)
   int stream_index_ = -1;
-  double time_base_s_ = 0.0;
-  double fps_ = 0.0;
-  double frame_ms_ = 40.0;  // nominal frame duration, of stored frames
-  bool fps_doubled_ = false;  // fps_ counts fields (Deinterlace::kFields)
+  double fps_ = 0.0;  // of the stored frames (nominal_fps() counts fields when it gives them)
+  bool gives_fields_ = false;  // one picture per field (Deinterlace::kFields, interlaced)
   int64_t start_pts_ = 0;
   bool have_start_ = false;
   bool flushed_ = false;
