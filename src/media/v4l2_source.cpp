@@ -1,8 +1,9 @@
 // Live capture from a V4L2 camera with raw ioctls (no libavdevice on Debian's build
 // machines): memory-mapped streaming buffers, YUYV (converted by libswscale) or MJPEG
-// (decoded by libavcodec). Next() always hands out the newest buffer the driver holds;
-// older ready buffers are returned to the driver unused and counted as dropped, and gaps
-// in the driver's sequence numbers (frames it lost itself) are counted too.
+// (decoded by libavcodec), woven interlaced buffers deinterlaced (see capture_frames.h).
+// Next() always hands out the newest buffer the driver holds; older ready buffers are
+// returned to the driver unused and counted as dropped, and gaps in the driver's sequence
+// numbers (frames it lost itself) are counted too.
 
 #include <fcntl.h>
 #include <linux/videodev2.h>
@@ -14,14 +15,13 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <deque>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
-#include "media/av_error.h"
-#include "media/av_handles.h"
-#include "media/frame_converter.h"
+#include "media/capture_frames.h"
 #include "media/video_reader.h"
-
 
 namespace dvm::media {
 namespace {
@@ -56,21 +56,23 @@ class V4l2Source final : public FrameSource {
   ~V4l2Source() override { Release(); }
 
   bool Next(VideoFrame* out) override {
-    while (!NextBuffer(out)) {
-    }
+    while (ready_.empty()) NextBuffer();
+    *out = std::move(ready_.front());
+    ready_.pop_front();
     ++report_.frames_delivered;
     return true;
   }
 
   const FrameSourceReport& report() const override { return report_; }
-  double nominal_fps() const override { return fps_; }
+  double nominal_fps() const override { return frames_->gives_fields() ? 2.0 * fps_ : fps_; }
   double stream_start_ms() const override { return 0.0; }
   const std::string& name() const override { return name_; }
   bool live() const override { return true; }
 
  private:
-  // Waits for the newest buffer and converts it; false when it had to be skipped.
-  bool NextBuffer(VideoFrame* out) {
+  // Waits for the newest buffer and converts it into ready_ (nothing when it had to be
+  // skipped, or while the deinterlacer holds it).
+  void NextBuffer() {
     v4l2_buffer newest{};
     bool have = false;
     while (!have) {
@@ -100,24 +102,20 @@ class V4l2Source final : public FrameSource {
       }
     }
     CountSequenceGap(newest.sequence);
-    const bool damaged = (newest.flags & V4L2_BUF_FLAG_ERROR) != 0;
-    bool delivered = false;
-    if (damaged) {
+    const double time_ms = static_cast<double>(newest.timestamp.tv_sec) * 1000.0 +
+                           static_cast<double>(newest.timestamp.tv_usec) / 1000.0;
+    if (first_time_ms_ < 0) first_time_ms_ = time_ms;
+    if ((newest.flags & V4L2_BUF_FLAG_ERROR) != 0) {
       ++report_.frames_damaged;
       if (report_.messages.size() < 20) {
         report_.messages.push_back("'" + name_ + "': frame " + std::to_string(newest.sequence) +
                                    " flagged as damaged by the driver: skipped");
       }
     } else {
-      delivered = ConvertBuffer(newest, out);
+      frames_->Add(static_cast<const uint8_t*>(buffers_[newest.index].start), newest.bytesused,
+                   static_cast<long>(newest.sequence - first_sequence_), time_ms - first_time_ms_, &ready_);
     }
-    const double time_ms = static_cast<double>(newest.timestamp.tv_sec) * 1000.0 +
-                           static_cast<double>(newest.timestamp.tv_usec) / 1000.0;
-    if (first_time_ms_ < 0) first_time_ms_ = time_ms;
-    out->pts_ms = time_ms - first_time_ms_;
-    out->frame_index = static_cast<long>(newest.sequence - first_sequence_);
     Requeue(&newest);
-    return delivered;
   }
 
   [[noreturn]] void Fail(const std::string& what) const {
@@ -146,12 +144,13 @@ class V4l2Source final : public FrameSource {
           format.fmt.pix.pixelformat != V4L2_PIX_FMT_MJPEG) {
         throw std::invalid_argument("'" + name_ + "' offers neither YUYV nor MJPEG");
       }
-      OpenMjpegDecoder();
     }
-    pixel_format_ = format.fmt.pix.pixelformat;
-    width_ = static_cast<int>(format.fmt.pix.width);
-    height_ = static_cast<int>(format.fmt.pix.height);
-    bytes_per_line_ = static_cast<int>(format.fmt.pix.bytesperline);
+    CaptureLayout layout;
+    layout.mjpeg = format.fmt.pix.pixelformat == V4L2_PIX_FMT_MJPEG;
+    layout.width = static_cast<int>(format.fmt.pix.width);
+    layout.height = static_cast<int>(format.fmt.pix.height);
+    layout.bytes_per_line = static_cast<int>(format.fmt.pix.bytesperline);
+    ReadFieldOrder(format.fmt.pix.field, &layout);
 
     v4l2_streamparm parameters{};
     parameters.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -164,19 +163,38 @@ class V4l2Source final : public FrameSource {
       fps_ = static_cast<double>(parameters.parm.capture.timeperframe.denominator) /
              parameters.parm.capture.timeperframe.numerator;
     }
+    frames_ = std::make_unique<CaptureFrames>(name_, layout, format_, options.deinterlace, fps_, &report_);
   }
 
-  void OpenMjpegDecoder() {
-    const AVCodec* codec = avcodec_find_decoder(AV_CODEC_ID_MJPEG);
-    if (codec == nullptr) throw std::runtime_error("no MJPEG decoder in libavcodec");
-    decoder_.reset(avcodec_alloc_context3(codec));
-    decoded_.reset(av_frame_alloc());
-    packet_.reset(av_packet_alloc());
-    if (!decoder_ || !decoded_ || !packet_) {
-      throw std::runtime_error("out of memory opening '" + name_ + "'");
+  // What the driver answered for the progressive frames asked of it. Woven fields
+  // (analogue capture cards) are deinterlaced; V4L2_FIELD_INTERLACED leaves their order to
+  // the video standard: M/NTSC (525 lines) sends the bottom field first, the others the top.
+  // Fields in buffers of their own, or one above the other, are read as they come.
+  void ReadFieldOrder(uint32_t field, CaptureLayout* layout) {
+    switch (field) {
+      case V4L2_FIELD_ANY:
+      case V4L2_FIELD_NONE:
+        return;
+      case V4L2_FIELD_INTERLACED_TB:
+        layout->woven = true;
+        return;
+      case V4L2_FIELD_INTERLACED_BT:
+        layout->woven = true;
+        layout->bottom_field_first = true;
+        return;
+      case V4L2_FIELD_INTERLACED: {
+        layout->woven = true;
+        v4l2_std_id standard = 0;
+        layout->bottom_field_first =
+            RetryIoctl(fd_, VIDIOC_G_STD, &standard) == 0 && (standard & V4L2_STD_525_60) != 0 &&
+            (standard & V4L2_STD_625_50) == 0;
+        return;
+      }
+      default:
+        report_.messages.push_back("'" + name_ + "': the camera gives each field on its own (V4L2 field order " +
+                                   std::to_string(field) + "), not whole frames: read as they come");
+        return;
     }
-    decoder_->thread_count = 1;
-    ThrowIfAvError(avcodec_open2(decoder_.get(), codec, nullptr), "cannot open the MJPEG decoder");
   }
 
   void MapBuffers() {
@@ -220,42 +238,6 @@ class V4l2Source final : public FrameSource {
     last_sequence_ = sequence;
   }
 
-  // Returns false (and reports) when an MJPEG buffer does not decode.
-  bool ConvertBuffer(const v4l2_buffer& buffer, VideoFrame* out) {
-    auto* bytes = static_cast<uint8_t*>(buffers_[buffer.index].start);
-    if (pixel_format_ == V4L2_PIX_FMT_YUYV) {
-      // A borrowed view of the mapped buffer: the frame owns no data.
-      FramePtr view(av_frame_alloc());
-      if (!view) throw std::runtime_error("out of memory");
-      view->width = width_;
-      view->height = height_;
-      view->format = AV_PIX_FMT_YUYV422;
-      view->data[0] = bytes;
-      view->linesize[0] = bytes_per_line_;
-      converter_.Convert(view.get(), format_, out);
-      view->data[0] = nullptr;
-      return true;
-    }
-    packet_->data = bytes;
-    packet_->size = static_cast<int>(buffer.bytesused);
-    int status = avcodec_send_packet(decoder_.get(), packet_.get());
-    if (status >= 0) status = avcodec_receive_frame(decoder_.get(), decoded_.get());
-    packet_->data = nullptr;
-    packet_->size = 0;
-    if (status < 0) {
-      ++report_.frames_damaged;
-      if (report_.messages.size() < 20) {
-        report_.messages.push_back("'" + name_ + "': MJPEG frame " +
-                                   std::to_string(buffer.sequence) + " did not decode (" +
-                                   AvErrorText(status) + "): skipped");
-      }
-      return false;
-    }
-    converter_.Convert(decoded_.get(), format_, out);
-    av_frame_unref(decoded_.get());
-    return true;
-  }
-
   void Release() {
     if (streaming_) {
       v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -277,17 +259,11 @@ class V4l2Source final : public FrameSource {
   std::string name_;
   PixelFormat format_;
   int fd_ = -1;
-  uint32_t pixel_format_ = 0;
-  int width_ = 0;
-  int height_ = 0;
-  int bytes_per_line_ = 0;
   double fps_ = 0.0;
   bool streaming_ = false;
   std::vector<Mapping> buffers_;
-  CodecContextPtr decoder_;  // MJPEG only
-  FramePtr decoded_;
-  PacketPtr packet_;
-  FrameConverter converter_;
+  std::unique_ptr<CaptureFrames> frames_;
+  std::deque<VideoFrame> ready_;  // converted, not yet handed out
   bool have_sequence_ = false;
   uint32_t first_sequence_ = 0;
   uint32_t last_sequence_ = 0;

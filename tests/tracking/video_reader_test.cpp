@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <deque>
 #include <iterator>
 #include <cstdlib>
 #include <cmath>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "media/capture_frames.h"
 #include "media/video_writer.h"
 
 extern "C" {
@@ -415,6 +417,100 @@ TEST(VideoReader, JoinedInterlacedRecordingsKeepEveryFrame) {
       EXPECT_EQ(got[k].frame_index, static_cast<long>(k));
       EXPECT_EQ(got[k].width, k < per_part ? 64 : 80);
       EXPECT_NEAR(got[k].pts_ms, first_ms + step_ms * static_cast<double>(k % per_part), 0.01) << k;
+    }
+  }
+}
+
+// A capture card gives woven interlaced buffers (V4L2_FIELD_INTERLACED*) though the V4L2
+// source asks for progressive frames: what the source makes of each buffer (CaptureFrames)
+// deinterlaces them as `ffmpeg -vf bwdif` does the same bytes, in either field order, one
+// frame per buffer or one per field; off, they are read as they are. Buffers are YUYV with
+// padded rows, as drivers give them. ffmpeg is given the same 4:2:2 planes bwdif takes here
+// (format=yuv422p: bwdif takes no packed YUYV; for a gray output ffmpeg would convert to gray
+// before bwdif, which then rounds some interpolated edge pixels 1 level apart).
+TEST(CaptureFrames, WovenBuffersAreDeinterlacedAsFfmpegDeinterlacesThem) {
+  if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
+  ScratchDir dir;
+  constexpr int kWidth = 64, kHeight = 48, kStride = 2 * kWidth + 16, kBuffers = 5;
+  // Moment k: a block 3 px further right each 20 ms; buffer b weaves moments 2b and 2b + 1,
+  // the earlier one in the field sent first.
+  auto level = [](int moment, int x, int y) {
+    return y >= 16 && y < 32 && x >= 10 + 3 * moment && x < 30 + 3 * moment ? 200 : 60;
+  };
+  for (const bool bottom_first : {false, true}) {
+    std::vector<std::vector<uint8_t>> buffers;
+    std::string packed;  // the same pictures without the row padding, for ffmpeg
+    for (int b = 0; b < kBuffers; ++b) {
+      std::vector<uint8_t> bytes(static_cast<size_t>(kStride) * kHeight, 0);
+      for (int y = 0; y < kHeight; ++y) {
+        const bool first_field = (y % 2 == 0) != bottom_first;
+        const int moment = 2 * b + (first_field ? 0 : 1);
+        for (int x = 0; x < kWidth; ++x) {
+          bytes[static_cast<size_t>(y) * kStride + 2 * x] = static_cast<uint8_t>(level(moment, x, y));
+          bytes[static_cast<size_t>(y) * kStride + 2 * x + 1] = 128;  // U, V
+        }
+        packed.append(reinterpret_cast<const char*>(&bytes[static_cast<size_t>(y) * kStride]), 2 * kWidth);
+      }
+      buffers.push_back(std::move(bytes));
+    }
+    const fs::path woven = dir.path() / "woven.yuv";
+    std::ofstream(woven, std::ios::binary) << packed;
+    struct Mode {
+      Deinterlace deinterlace;
+      const char* filter;
+      size_t frames;
+      double step_ms;
+      const char* said;
+    };
+    for (const Mode& mode :
+         {Mode{Deinterlace::kFrames, "bwdif=mode=send_frame", kBuffers, 40.0, "one frame per frame"},
+          Mode{Deinterlace::kFields, "bwdif=mode=send_field", 2 * kBuffers, 20.0, "one frame per field"},
+          Mode{Deinterlace::kOff, "null", kBuffers, 40.0, "read as they are"}}) {
+      SCOPED_TRACE(std::string(mode.said) + (bottom_first ? ", bottom field first" : ", top field first"));
+      const fs::path shown = dir.path() / "shown.raw";
+      ASSERT_TRUE(RunFfmpeg("-f rawvideo -pix_fmt yuyv422 -s 64x48 -r 25 -i '" + woven.string() + "' -vf setfield=" +
+                            (bottom_first ? "bff," : "tff,") + "format=yuv422p," + mode.filter +
+                            " -f rawvideo -pix_fmt gray '" + shown.string() + "'"));
+      std::ifstream in(shown, std::ios::binary);
+      const std::vector<uint8_t> expected((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      ASSERT_EQ(expected.size(), mode.frames * kWidth * kHeight);
+
+      CaptureLayout layout;
+      layout.width = kWidth;
+      layout.height = kHeight;
+      layout.bytes_per_line = kStride;
+      layout.woven = true;
+      layout.bottom_field_first = bottom_first;
+      FrameSourceReport report;
+      CaptureFrames frames("v4l2:test", layout, PixelFormat::kGray8, mode.deinterlace, 25.0, &report);
+      std::deque<VideoFrame> out;
+      for (int b = 0; b < kBuffers; ++b) {
+        frames.Add(buffers[static_cast<size_t>(b)].data(), buffers[static_cast<size_t>(b)].size(), b, 40.0 * b, &out);
+        // bwdif gives a buffer out when the next one has gone in (each field of it, too).
+        if (mode.deinterlace != Deinterlace::kOff) {
+          EXPECT_LE(out.size(), static_cast<size_t>(b) * (mode.frames / kBuffers));
+        }
+      }
+      EXPECT_EQ(frames.gives_fields(), mode.deinterlace == Deinterlace::kFields);
+      // What the source has not given out when it stops: the last buffer, which bwdif
+      // holds for the next (a live source has no end to flush at).
+      const size_t held = mode.deinterlace == Deinterlace::kOff ? 0 : mode.frames / kBuffers;
+      ASSERT_EQ(out.size(), mode.frames - held);
+      double difference = 0.0;
+      for (size_t k = 0; k < out.size(); ++k) {
+        EXPECT_EQ(out[k].frame_index, static_cast<long>(k));
+        EXPECT_NEAR(out[k].pts_ms, mode.step_ms * static_cast<double>(k), 1e-9);
+        ASSERT_EQ(out[k].pixels.size(), static_cast<size_t>(kWidth) * kHeight);
+        for (size_t i = 0; i < out[k].pixels.size(); ++i) {
+          difference += std::abs(out[k].pixels[i] - expected[k * kWidth * kHeight + i]);
+        }
+      }
+      // Measured: 0, byte for byte what ffmpeg gives, in every mode and field order.
+      EXPECT_EQ(difference, 0.0);
+      ASSERT_EQ(report.messages.size(), 1u);
+      EXPECT_NE(report.messages[0].find(mode.said), std::string::npos) << report.messages[0];
+      EXPECT_NE(report.messages[0].find(bottom_first ? "bottom field first" : "top field first"), std::string::npos)
+          << report.messages[0];
     }
   }
 }

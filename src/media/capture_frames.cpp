@@ -1,0 +1,151 @@
+#include "media/capture_frames.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "media/av_error.h"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavutil/frame.h>
+}
+
+namespace dvm::media {
+namespace {
+
+constexpr size_t kMaxMessages = 20;
+constexpr AVRational kMicroseconds = {1, 1000000};
+
+void AddMessage(FrameSourceReport* report, std::string message) {
+  if (report->messages.size() < kMaxMessages) report->messages.push_back(std::move(message));
+}
+
+}  // namespace
+
+CaptureFrames::CaptureFrames(std::string name, const CaptureLayout& layout, PixelFormat format,
+                             Deinterlace deinterlace, double nominal_fps,
+                             FrameSourceReport* report)
+    : name_(std::move(name)),
+      layout_(layout),
+      format_(format),
+      deinterlace_(deinterlace),
+      nominal_fps_(nominal_fps),
+      report_(report),
+      view_(av_frame_alloc()),
+      deinterlaced_(av_frame_alloc()) {
+  if (!view_ || !deinterlaced_) throw std::runtime_error("out of memory opening '" + name_ + "'");
+  if (layout_.mjpeg) {
+    const AVCodec* codec = avcodec_find_decoder(AV_CODEC_ID_MJPEG);
+    if (codec == nullptr) throw std::runtime_error("no MJPEG decoder in libavcodec");
+    decoder_.reset(avcodec_alloc_context3(codec));
+    decoded_.reset(av_frame_alloc());
+    packet_.reset(av_packet_alloc());
+    if (!decoder_ || !decoded_ || !packet_) throw std::runtime_error("out of memory opening '" + name_ + "'");
+    decoder_->thread_count = 1;
+    ThrowIfAvError(avcodec_open2(decoder_.get(), codec, nullptr), "cannot open the MJPEG decoder");
+  }
+  if (layout_.woven) {
+    const char* order = layout_.bottom_field_first ? "bottom field first" : "top field first";
+    switch (deinterlace_) {
+      case Deinterlace::kFrames:
+        AddMessage(report_, "'" + name_ + "': the camera gives interlaced frames (" + order +
+                                "): deinterlaced (bwdif), one frame per frame, at its first field's time");
+        break;
+      case Deinterlace::kFields:
+        AddMessage(report_, "'" + name_ + "': the camera gives interlaced frames (" + order +
+                                "): deinterlaced (bwdif), one frame per field, at twice the frame rate");
+        break;
+      case Deinterlace::kOff:
+        AddMessage(report_, "'" + name_ + "': the camera gives interlaced frames (" + order +
+                                "): read as they are (a moving mouth's two fields comb its edges)");
+        break;
+    }
+    if (deinterlace_ != Deinterlace::kOff) {
+      deinterlacer_ = std::make_unique<Deinterlacer>(
+          deinterlace_ == Deinterlace::kFields ? Deinterlacer::Rate::kFields : Deinterlacer::Rate::kFrames);
+    }
+  }
+}
+
+CaptureFrames::~CaptureFrames() = default;
+
+void CaptureFrames::Add(const std::uint8_t* bytes, std::size_t bytes_used, long index, double time_ms,
+                        std::deque<VideoFrame>* out) {
+  AVFrame* picture = nullptr;
+  if (!layout_.mjpeg) {
+    av_frame_unref(view_.get());
+    view_->width = layout_.width;
+    view_->height = layout_.height;
+    view_->format = AV_PIX_FMT_YUYV422;
+    view_->data[0] = const_cast<std::uint8_t*>(bytes);
+    view_->linesize[0] = layout_.bytes_per_line;
+    picture = view_.get();
+  } else {
+    packet_->data = const_cast<std::uint8_t*>(bytes);
+    packet_->size = static_cast<int>(bytes_used);
+    int status = avcodec_send_packet(decoder_.get(), packet_.get());
+    if (status >= 0) status = avcodec_receive_frame(decoder_.get(), decoded_.get());
+    packet_->data = nullptr;
+    packet_->size = 0;
+    if (status < 0) {
+      ++report_->frames_damaged;
+      AddMessage(report_, "'" + name_ + "': MJPEG frame " + std::to_string(index) + " did not decode (" +
+                              AvErrorText(status) + "): skipped");
+      return;
+    }
+    picture = decoded_.get();
+  }
+  if (deinterlacer_ != nullptr) {
+    SendToDeinterlacer(picture, index, time_ms, out);
+  } else {
+    Deliver(picture, index, time_ms, out);
+  }
+  if (picture == view_.get()) {
+    view_->data[0] = nullptr;  // borrowed: the driver's buffer goes back to it
+  } else {
+    av_frame_unref(picture);
+  }
+}
+
+void CaptureFrames::SendToDeinterlacer(AVFrame* picture, long index, double time_ms,
+                                       std::deque<VideoFrame>* out) {
+  picture->interlaced_frame = 1;
+  picture->top_field_first = layout_.bottom_field_first ? 0 : 1;
+  picture->pts = std::llround(time_ms * 1000.0);
+  // Filters copy `opaque` to what they make of a frame: it names the buffer each output
+  // came from (as in the video reader). A borrowed view is copied by the filter.
+  picture->opaque = reinterpret_cast<void*>(static_cast<intptr_t>(index));
+  deinterlacer_->Send(picture, kMicroseconds);
+  sent_.push_back({index, time_ms, 0});
+  while (deinterlacer_->Receive(deinterlaced_.get())) {
+    const long from_index = static_cast<long>(reinterpret_cast<intptr_t>(deinterlaced_->opaque));
+    while (sent_.size() > 1 && sent_.front().index != from_index) sent_.pop_front();
+    SentFrame& from = sent_.front();
+    long number = from.index;
+    double at_ms = from.time_ms;
+    if (deinterlace_ == Deinterlace::kFields) {
+      number = 2 * from.index + std::min(from.given, 1);
+      if (from.given > 0) {
+        // Half way to the next buffer's time, or half a nominal frame where the next is
+        // not just after it (buffers the driver or the consumer dropped).
+        const double frame_ms = nominal_fps_ > 0.0 ? 1000.0 / nominal_fps_ : 40.0;
+        const double step_ms = sent_.size() > 1 ? sent_[1].time_ms - from.time_ms : 0.0;
+        at_ms += step_ms > 0.0 && step_ms < 1.5 * frame_ms ? 0.5 * step_ms : 0.5 * frame_ms;
+      }
+    }
+    ++from.given;
+    Deliver(deinterlaced_.get(), number, at_ms, out);
+    av_frame_unref(deinterlaced_.get());
+  }
+}
+
+void CaptureFrames::Deliver(const AVFrame* picture, long index, double time_ms, std::deque<VideoFrame>* out) {
+  VideoFrame frame;
+  converter_.Convert(picture, format_, &frame);
+  frame.frame_index = index;
+  frame.pts_ms = time_ms;
+  out->push_back(std::move(frame));
+}
+
+}  // namespace dvm::media
