@@ -19,7 +19,10 @@ Options: --track-args '…' (passed to dvm-track, e.g. '--corners visible'), --w
 newer than its clip and landmarks.js is reused), --media DIR (default ../shared/media beside
 the checkout, or $DVM_SHARED_MEDIA), --fresh (recompute landmarks), --worst N (list the N
 frames of each clip where `opening` disagrees most), --overlays (keep dvm-track's overlay
-videos in the work dir; `draw.py CLIP FRAME OUT.png --work DIR` then draws a frame three ways).
+videos in the work dir; `draw.py CLIP FRAME OUT.png --work DIR` then draws a frame three ways),
+--crops N (also track each clip cut 4 px smaller N ways, up to 8, and print the opening r's
+spread: a crop moves the face box and so the tracker's start, and on the faces clips one
+start's r can be 0.4 from another's; judge a change there by the mean over the crops).
 The tracker is $DVM_TRACK, else /tmp/dvm-track-snapshot, else build/release/bin/dvm-track
 (or build/bin/dvm-track) of this checkout. The landmark net runs ~2.5 frames/s on the tfjs
 WASM backend on one core (`landmarks.js --backend cpu` gives the same numbers at ~0.1 frames/s).
@@ -231,6 +234,46 @@ def mean_row(items):
     return m
 
 
+# Where the clip is cut 4 px narrower and shorter (left, top), for --crops. A crop moves the
+# face detector's box by a px or two, and so the tracker's start: on the faces clips the
+# opening's r moves by up to 0.4 with it, so one clip's r at one start says little.
+CROPS = ((1, 0), (0, 1), (2, 1), (1, 2), (2, 2), (3, 0), (0, 3), (3, 3))
+
+
+def print_crops(clips, tracker, a):
+    """Tracks each clip cropped a few ways (re-encoded, H.264 CRF 12) and prints the opening's
+    and width's r against the uncropped clip's landmarks (measures that a crop does not move)."""
+    print(f"\nthe clips cropped {a.crops} ways (4 px narrower and shorter, at the offsets listed): "
+          "opening r each, then mean and min; width r mean")
+    means = {"GRID": [], "faces": []}
+    for clip in clips:
+        name = os.path.splitext(os.path.basename(clip))[0]
+        lm = read_csv(os.path.join(a.work, name + ".landmarks.csv"), list(PARAMS))
+        opening, width = [], []
+        for dx, dy in CROPS[:a.crops]:
+            cropped = os.path.join(a.work, f"{name}.crop{dx}{dy}.mp4")
+            if not os.path.isfile(cropped) or os.path.getmtime(cropped) < os.path.getmtime(clip):
+                r = subprocess.run(["ffmpeg", "-nostdin", "-v", "error", "-y", "-i", clip, "-vf",
+                                    f"crop=iw-4:ih-4:{dx}:{dy}", "-c:v", "libx264", "-crf", "12", "-an",
+                                    cropped], capture_output=True, text=True)
+                if r.returncode != 0:
+                    fail(f"{clip}: ffmpeg could not crop it: {r.stderr.strip()}")
+            tcsv = os.path.join(a.work, f"{name}.crop{dx}{dy}.track.csv")
+            t = subprocess.run([tracker, cropped, "-o", tcsv] + a.track_args.split(), capture_output=True, text=True)
+            if t.returncode != 0:
+                fail(f"{cropped}: dvm-track failed: {t.stderr.strip()}")
+            st = stats(read_csv(tcsv, list(PARAMS)), lm)
+            opening.append(st["opening_r"])
+            width.append(st["width_r"])
+        mean_o = sum(opening) / len(opening)
+        means["GRID" if clip.endswith(".mpg") else "faces"].append(mean_o)
+        print(f"{name:<22} " + " ".join(f"{x:6.3f}" for x in opening) +
+              f" | mean {mean_o:6.3f} min {min(opening):6.3f} | width {sum(width) / len(width):6.3f}")
+    for group, values in means.items():
+        if values:
+            print(f"{'mean ' + group:<22} opening r over the crops {sum(values) / len(values):6.3f}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("clips", nargs="*")
@@ -242,7 +285,11 @@ def main():
                     help="extra dvm-track arguments, e.g. '--corners visible'")
     ap.add_argument("--overlays", action="store_true",
                     help="also write WORK/NAME.overlay.mp4 (dvm-track --overlay), for draw.py")
+    ap.add_argument("--crops", type=int, default=0,
+                    help=f"also track each clip cropped N ways (up to {len(CROPS)}) and print the r's spread")
     a = ap.parse_args()
+    if not 0 <= a.crops <= len(CROPS):
+        fail(f"--crops must be 0 to {len(CROPS)}")
 
     require_detector()
     tracker = find_tracker()
@@ -294,6 +341,9 @@ def main():
     print("\nw_/o_/u_/l_ = width/opening/upper/lower; _dvm/_lm = mean over frames both ok; "
           "sd = std of the landmark series; r = Pearson; mad = mean |diff|; bias = mean diff;\nlag = frame shift with the "
           "best opening r (0 = frames numbered alike); frames = rows (dvm/landmarks if they differ)")
+
+    if a.crops > 0:
+        print_crops(clips, tracker, a)
 
     if a.worst > 0:
         print(f"\nframes where opening disagrees most (frame: dvm_open lm_open dvm_width lm_width)")

@@ -19,6 +19,9 @@ constexpr double kMinLumaContrast = 12.0;
 // Pixels darker than this share of the way from the dark level up to the lip's start to
 // count as lip, whatever the discriminant says (see the header).
 constexpr double kDarkLipShare = 0.3;
+// Pixels darker than the first share of the skin's luma are interior, whatever the lips
+// taught, from −1 at the second share (see the header).
+constexpr double kShadowFullShare = 0.3, kShadowNoneShare = 0.5;
 
 void MeanAndCovariance(const cv::Mat& rows, cv::Vec3d* mean, cv::Matx33d* covariance) {
   *mean = cv::Vec3d(0, 0, 0);
@@ -165,6 +168,9 @@ void LipColourModel::Update() {
   offset_ = -0.5 * (lip_projection + skin_projection) / half;
   const double spread = std::sqrt(std::max(1e-12, axis.dot((lip_cov_ + skin_cov_) * axis) * 0.5));
   separation_ = 2.0 * half / spread;
+  const double shadow_span = (kShadowNoneShare - kShadowFullShare) * std::max(1.0, skin_luma_);
+  shadow_gain_ = -2.0 / shadow_span;
+  shadow_offset_ = 1.0 + 2.0 * kShadowFullShare * std::max(1.0, skin_luma_) / shadow_span;
   const double from = dark_luma_ + kDarkLipShare * (lip_luma_ - dark_luma_);
   const double ramp = std::max(1.0, from - dark_luma_);
   dark_gain_ = -2.0 / ramp;
@@ -184,7 +190,9 @@ double LipColourModel::InteriorScore(const cv::Vec3d& bgr, Side side) const {
   const double bright = -1.0 + 2.0 * (y - side_luma_[k]) / (teeth_luma_ - side_luma_[k]);
   const double grey = 1.0 - 2.0 * (bgr[2] - bgr[1] - interior_redness_) / (side_redness_[k] - interior_redness_);
   const double lip = axis_.dot(bgr) + offset_;
-  return std::clamp(std::max(dark, std::min(std::max(bright, grey), 1.0 - lip)), -kScoreClip, kScoreClip);
+  const double shadow = shadow_gain_ * y + shadow_offset_;
+  return std::clamp(std::max({dark, shadow, std::min(std::max(bright, grey), 1.0 - lip)}), -kScoreClip,
+                    kScoreClip);
 }
 
 void LipColourModel::Score(const cv::Mat& bgr, cv::Mat* lip_score, cv::Mat* interior_upper,
@@ -210,6 +218,7 @@ void LipColourModel::Score(const cv::Mat& bgr, cv::Mat* lip_score, cv::Mat* inte
   const float clip = static_cast<float>(kScoreClip);
   const float fold = static_cast<float>(kFold);
   const float dark_gain = static_cast<float>(dark_gain_), dark_offset = static_cast<float>(dark_offset_);
+  const float shadow_gain = static_cast<float>(shadow_gain_), shadow_offset = static_cast<float>(shadow_offset_);
   const bool dark_floor = interior_seen_;
   for (int r = 0; r < bgr.rows; ++r) {
     const uint8_t* p = bgr.ptr<uint8_t>(r);
@@ -228,7 +237,8 @@ void LipColourModel::Score(const cv::Mat& bgr, cv::Mat* lip_score, cv::Mat* inte
         const float pale = std::min(std::max(bright[k].gain * y + bright[k].offset,
                                              grey[k].gain * (red - green) + grey[k].offset),
                                     1.0f - lip);
-        t[k][c] = std::clamp(std::max(dark[k].gain * y + dark[k].offset, pale), -clip, clip);
+        t[k][c] = std::clamp(std::max({dark[k].gain * y + dark[k].offset, shadow_gain * y + shadow_offset, pale}),
+                             -clip, clip);
       }
     }
   }

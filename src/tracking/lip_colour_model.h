@@ -18,6 +18,12 @@
 // interior level: darker than the lip (the mouth cavity), brighter (teeth), and less red
 // (R − G; where teeth meet the dark the mixture has the lip's brightness but not its
 // colour); the last two capped at 1 − s so that nothing lip-coloured counts as teeth.
+// And whatever the lips taught, a pixel darker than half the skin's luma counts as
+// interior, fully from 0.3 of it: lips are lit as the skin around them is, and no lip of
+// GRID's eleven speakers or the faces clips is darker than 0.54 of its skin, while a
+// parted mouth's gap is (0.38 on pcavs_741400104). Where the start took the gap for lip
+// (pale lips, which a tracker that learns from its own fits then keeps as they are: that
+// model's gap is not darker than its "lip"), the gap still opens the inner contour.
 //
 //   LipColourModel colours;
 //   colours.Learn(samples, 1.0);               // first frame: replace
@@ -83,6 +89,8 @@ class LipColourModel {
   // The dark floor of s: min(1, dark_gain_·Y + dark_offset_).
   double dark_gain_ = 0.0, dark_offset_ = 0.0;
   double separation_ = 0.0;
+  // The skin-relative floor of the interior scores: shadow_gain_·Y + shadow_offset_.
+  double shadow_gain_ = 0.0, shadow_offset_ = -2.0;
 };
 
 double Luma(const cv::Vec3d& bgr);

@@ -57,5 +57,41 @@ TEST(LipColourModel, FarDarkerThanTheLipsScoresAsLipOnceTheInteriorIsSeen) {
   }
 }
 
+// A start that took a parted mouth's dark gap for lip (pale lips, as on the faces clips)
+// teaches "lip" a dark red, and then the gap is not darker than the lips: the interior's
+// dark branch alone (from a level guessed below that "lip") scored a pixel at a quarter of
+// the skin's luma 0.48–0.50 as interior, and the inner contour stayed shut. Darker than 0.3
+// of the skin's luma is interior whatever the lips taught, and a real lip (0.65 of this
+// skin's luma; the darkest on GRID and the faces 0.54) is not lifted by it.
+TEST(LipColourModel, FarDarkerThanTheSkinIsInteriorWhateverTheLipsTaught) {
+  const cv::Vec3d gap_as_lip(50, 45, 95), gap(30, 26, 56);
+  ASSERT_LT(Luma(gap), 0.3 * Luma(kSkin));
+  ColourSamples locked;
+  locked.lip = Shaded(gap_as_lip, 60, 0.2);
+  locked.upper_lip_rows = 30;
+  locked.skin = Shaded(kSkin, 80, 0.2);
+  locked.interior = cv::Mat(0, 3, CV_64F);
+  LipColourModel colours;
+  ASSERT_TRUE(colours.Learn(locked, 1.0));
+  for (LipColourModel::Side side : {LipColourModel::Side::kUpper, LipColourModel::Side::kLower}) {
+    EXPECT_GE(colours.InteriorScore(gap, side), 1.0);
+  }
+  LipColourModel lips;
+  ASSERT_TRUE(lips.Learn(Samples(false), 1.0));
+  for (LipColourModel::Side side : {LipColourModel::Side::kUpper, LipColourModel::Side::kLower}) {
+    EXPECT_LT(lips.InteriorScore(kLip, side), -0.8);
+  }
+  // The score maps the fitter reads say the same.
+  cv::Mat pixels(1, 2, CV_8UC3);
+  pixels.at<cv::Vec3b>(0, 0) = gap;
+  pixels.at<cv::Vec3b>(0, 1) = kLip;
+  cv::Mat s, upper, lower;
+  colours.Score(pixels, &s, &upper, &lower);
+  EXPECT_NEAR(upper.at<float>(0, 0), colours.InteriorScore(gap, LipColourModel::Side::kUpper), 1e-4);
+  EXPECT_NEAR(lower.at<float>(0, 0), colours.InteriorScore(gap, LipColourModel::Side::kLower), 1e-4);
+  lips.Score(pixels, &s, &upper, &lower);
+  EXPECT_NEAR(upper.at<float>(0, 1), lips.InteriorScore(kLip, LipColourModel::Side::kUpper), 1e-4);
+}
+
 }  // namespace
 }  // namespace dvm::tracking
