@@ -51,8 +51,8 @@ namespace dvm::pipeline {
 // Bump when the measuring changes in a way that makes old cache entries wrong: whenever
 // what `dvm track` writes for a recording changes (the fits, the frames the reader gives
 // and their times) or the segmentation does. 3: interlaced video deinterlaced, exact
-// timestamps, and the tracker's changes since 2.
-inline constexpr const char* kMeasureVersion = "dvm-measure/3";
+// timestamps, and the tracker's changes since 2. 4: interior darker than the skin.
+inline constexpr const char* kMeasureVersion = "dvm-measure/4";
 
 struct MeasureOptions {
   audio::SegmenterOptions segmenter;
