@@ -113,28 +113,13 @@ void CaptureFrames::SendToDeinterlacer(AVFrame* picture, long index, double time
   picture->interlaced_frame = 1;
   picture->top_field_first = layout_.bottom_field_first ? 0 : 1;
   picture->pts = std::llround(time_ms * 1000.0);
-  // Filters copy `opaque` to what they make of a frame: it names the buffer each output
-  // came from (as in the video reader). A borrowed view is copied by the filter.
-  picture->opaque = reinterpret_cast<void*>(static_cast<intptr_t>(index));
-  deinterlacer_->Send(picture, kMicroseconds);
-  sent_.push_back({index, time_ms, 0});
-  while (deinterlacer_->Receive(deinterlaced_.get())) {
-    const long from_index = static_cast<long>(reinterpret_cast<intptr_t>(deinterlaced_->opaque));
-    while (sent_.size() > 1 && sent_.front().index != from_index) sent_.pop_front();
-    SentFrame& from = sent_.front();
-    long number = from.index;
-    double at_ms = from.time_ms;
-    if (deinterlace_ == Deinterlace::kFields) {
-      number = 2 * from.index + std::min(from.given, 1);
-      if (from.given > 0) {
-        // Half way to the next buffer's time, or half a nominal frame where the next is
-        // not just after it (buffers the driver or the consumer dropped).
-        const double frame_ms = nominal_fps_ > 0.0 ? 1000.0 / nominal_fps_ : 40.0;
-        const double step_ms = sent_.size() > 1 ? sent_[1].time_ms - from.time_ms : 0.0;
-        at_ms += step_ms > 0.0 && step_ms < 1.5 * frame_ms ? 0.5 * step_ms : 0.5 * frame_ms;
-      }
-    }
-    ++from.given;
+  deinterlacer_->Send(picture, kMicroseconds, index, time_ms);  // copies a borrowed view
+  // A second field half way to the next buffer, or half a nominal frame on where the next
+  // is not just after it (buffers the driver or the consumer dropped).
+  const double frame_ms = nominal_fps_ > 0.0 ? 1000.0 / nominal_fps_ : 40.0;
+  long number = 0;
+  double at_ms = 0.0;
+  while (deinterlacer_->Receive(deinterlaced_.get(), &number, &at_ms, frame_ms, 1.5 * frame_ms)) {
     Deliver(deinterlaced_.get(), number, at_ms, out);
     av_frame_unref(deinterlaced_.get());
   }

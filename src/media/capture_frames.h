@@ -57,12 +57,6 @@ class CaptureFrames {
   bool gives_fields() const { return deinterlacer_ != nullptr && deinterlace_ == Deinterlace::kFields; }
 
  private:
-  struct SentFrame {  // a buffer sent to bwdif
-    long index;
-    double time_ms;
-    int given = 0;
-  };
-
   void SendToDeinterlacer(AVFrame* picture, long index, double time_ms, std::deque<VideoFrame>* out);
   void Deliver(const AVFrame* picture, long index, double time_ms, std::deque<VideoFrame>* out);
 
@@ -77,7 +71,6 @@ class CaptureFrames {
   PacketPtr packet_;
   FramePtr view_;  // YUYV: a borrowed view of the buffer
   std::unique_ptr<Deinterlacer> deinterlacer_;  // woven buffers, unless Deinterlace::kOff
-  std::deque<SentFrame> sent_;
   FramePtr deinterlaced_;
   FrameConverter converter_;
 };

@@ -1,5 +1,7 @@
 #include "media/deinterlacer.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -63,13 +65,17 @@ void Deinterlacer::Drain() {
   }
 }
 
-void Deinterlacer::Send(const AVFrame* frame, AVRational time_base) {
+void Deinterlacer::Send(AVFrame* frame, AVRational time_base, long index, double time_ms) {
   if (!graph_ || frame->width != width_ || frame->height != height_ || frame->format != format_) {
     Drain();
     Build(frame, time_base);
   }
-  ThrowIfAvError(av_buffersrc_add_frame_flags(source_, const_cast<AVFrame*>(frame), AV_BUFFERSRC_FLAG_KEEP_REF),
+  // Filters copy `opaque` to what they make of a frame.
+  frame->opaque = reinterpret_cast<void*>(static_cast<intptr_t>(index));
+  ThrowIfAvError(av_buffersrc_add_frame_flags(source_, frame, AV_BUFFERSRC_FLAG_KEEP_REF),
                  "cannot deinterlace a frame");
+  sent_.push_back({index, time_ms, 0});
+  sent_any_ = true;
 }
 
 void Deinterlacer::Flush() {
@@ -77,14 +83,28 @@ void Deinterlacer::Flush() {
   Free();
 }
 
-bool Deinterlacer::Receive(AVFrame* out) {
+bool Deinterlacer::Receive(AVFrame* out, long* index, double* time_ms, double frame_ms, double max_step_ms) {
   av_frame_unref(out);
   if (!ready_.empty()) {
     av_frame_move_ref(out, ready_.front().get());
     ready_.pop_front();
-    return true;
+  } else if (sink_ == nullptr || av_buffersink_get_frame(sink_, out) < 0) {
+    return false;
   }
-  return sink_ != nullptr && av_buffersink_get_frame(sink_, out) >= 0;
+  const long from_index = static_cast<long>(reinterpret_cast<intptr_t>(out->opaque));
+  while (sent_.size() > 1 && sent_.front().index != from_index) sent_.pop_front();
+  SentFrame& from = sent_.front();
+  *index = from.index;
+  *time_ms = from.time_ms;
+  if (rate_ == Rate::kFields) {
+    *index = 2 * from.index + std::min(from.given, 1);
+    if (from.given > 0) {
+      const double step_ms = sent_.size() > 1 ? sent_[1].time_ms - from.time_ms : 0.0;
+      *time_ms += step_ms > 0.0 && step_ms < max_step_ms ? 0.5 * step_ms : 0.5 * frame_ms;
+    }
+  }
+  ++from.given;
+  return true;
 }
 
 }  // namespace dvm::media

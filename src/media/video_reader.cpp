@@ -232,12 +232,6 @@ class DecodedSource final : public FrameSource {
   bool live() const override { return false; }
 
  private:
-  struct SentFrame {  // a decoded frame sent to bwdif
-    long index;
-    double pts_ms;
-    int given = 0;  // frames bwdif gave out for it so far (two for kFields' fields)
-  };
-
   // Sends the next packet of our stream to the decoder (or the flush at the end).
   void FeedPacket() {
     while (true) {
@@ -323,14 +317,11 @@ class DecodedSource final : public FrameSource {
         // From the first interlaced frame on, every frame goes through bwdif (which passes
         // progressive ones as they are), in order; a frame comes out one frame later.
         frame_->pts = pts != AV_NOPTS_VALUE ? pts : std::llround(pts_ms / 1000.0 / av_q2d(stream()->time_base));
-        // Filters copy `opaque` to what they make of a frame: it names the frame each output
-        // came from, whatever the timestamps do (they restart where MPEG-TS recordings were
-        // joined, and bwdif's second field's time is then wrong).
-        frame_->opaque = reinterpret_cast<void*>(static_cast<intptr_t>(index));
+        const bool first = !deinterlacer_->sent_any();
         try {
-          deinterlacer_->Send(frame_.get(), stream()->time_base);
+          deinterlacer_->Send(frame_.get(), stream()->time_base, index, pts_ms);
         } catch (const std::runtime_error& e) {
-          if (!sent_.empty()) throw std::runtime_error("'" + name_ + "': " + e.what());
+          if (!first) throw std::runtime_error("'" + name_ + "': " + e.what());
           // bwdif cannot take these frames at all (too few rows): as they are, then.
           AddMessage(&report_, "'" + name_ + "': frames are interlaced, but " + e.what() +
                                    ": they are read as they are");
@@ -341,8 +332,7 @@ class DecodedSource final : public FrameSource {
           return true;
         }
         av_frame_unref(frame_.get());
-        if (sent_.empty()) AddMessage(&report_, "'" + name_ + "': " + InterlacedNote());
-        sent_.push_back({index, pts_ms, 0});
+        if (first) AddMessage(&report_, "'" + name_ + "': " + InterlacedNote());
         if (ReceiveDeinterlaced(out)) return true;
         continue;
       }
@@ -353,25 +343,15 @@ class DecodedSource final : public FrameSource {
   }
 
   // The next frame bwdif gives out, numbered and timed after the decoded frame it came
-  // from (kFields: a second field is the next number, half a frame later; a progressive
-  // frame gives one).
+  // from (see Deinterlacer::Receive; a second field's time is half a nominal frame on where
+  // the next frame is not just after it: the last frame, joined recordings).
   bool ReceiveDeinterlaced(VideoFrame* out) {
-    if (deinterlacer_ == nullptr || !deinterlacer_->Receive(deinterlaced_.get())) return false;
-    const long from_index = static_cast<long>(reinterpret_cast<intptr_t>(deinterlaced_->opaque));
-    while (sent_.size() > 1 && sent_.front().index != from_index) sent_.pop_front();
-    SentFrame& from = sent_.front();
-    long index = from.index;
-    double pts_ms = from.pts_ms;
-    if (deinterlace_ == Deinterlace::kFields) {
-      index = 2 * from.index + std::min(from.given, 1);
-      if (from.given > 0) {
-        // Half way to the next frame's time, or half a nominal frame where that is not
-        // just after this one (the last frame, joined recordings).
-        const double step_ms = sent_.size() > 1 ? sent_[1].pts_ms - from.pts_ms : 0.0;
-        pts_ms += step_ms > 0.0 && step_ms < 3.0 * FrameMs() ? 0.5 * step_ms : 0.5 * FrameMs();
-      }
+    long index = 0;
+    double pts_ms = 0.0;
+    if (deinterlacer_ == nullptr ||
+        !deinterlacer_->Receive(deinterlaced_.get(), &index, &pts_ms, FrameMs(), 3.0 * FrameMs())) {
+      return false;
     }
-    ++from.given;
     Deliver(deinterlaced_.get(), index, pts_ms, out);
     av_frame_unref(deinterlaced_.get());
     return true;
@@ -454,7 +434,6 @@ class DecodedSource final : public FrameSource {
   FramePtr shown_;  // the decoded frame oriented (OrientPlanes)
   Deinterlace deinterlace_;
   std::unique_ptr<Deinterlacer> deinterlacer_;  // from the first interlaced frame on
-  std::deque<SentFrame> sent_;  // decoded frames sent to bwdif, not yet all given out
   FramePtr deinterlaced_;
   std::vector<uint8_t> orient_scratch_;  // the converted picture oriented (Orient)
   int stream_index_ = -1;
