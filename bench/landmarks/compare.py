@@ -20,9 +20,9 @@ newer than its clip and landmarks.js is reused), --media DIR (default ../shared/
 the checkout, or $DVM_SHARED_MEDIA), --fresh (recompute landmarks), --worst N (list the N
 frames of each clip where `opening` disagrees most), --overlays (keep dvm-track's overlay
 videos in the work dir; `draw.py CLIP FRAME OUT.png --work DIR` then draws a frame three ways),
---crops N (also track each clip cut 4 px smaller N ways, up to 8, and print the opening r's
+--crops N (also track each clip cut 6 px smaller N ways, up to 8, and print the opening r's
 spread: a crop moves the face box and so the tracker's start, and on the faces clips one
-start's r can be 0.4 from another's; judge a change there by the mean over the crops).
+start's r can be 0.7 from another's; judge a change there by the mean over the crops).
 The tracker is $DVM_TRACK, else /tmp/dvm-track-snapshot, else build/release/bin/dvm-track
 (or build/bin/dvm-track) of this checkout. The landmark net runs ~2.5 frames/s on the tfjs
 WASM backend on one core (`landmarks.js --backend cpu` gives the same numbers at ~0.1 frames/s).
@@ -234,16 +234,17 @@ def mean_row(items):
     return m
 
 
-# Where the clip is cut 4 px narrower and shorter (left, top), for --crops. A crop moves the
-# face detector's box by a px or two, and so the tracker's start: on the faces clips the
-# opening's r moves by up to 0.4 with it, so one clip's r at one start says little.
-CROPS = ((1, 0), (0, 1), (2, 1), (1, 2), (2, 2), (3, 0), (0, 3), (3, 3))
+# Where the clip is cut 6 px narrower and shorter (left, top), for --crops: even offsets,
+# so that 4:2:0 chroma moves with the picture (ffmpeg's crop rounds odd ones down). A crop
+# moves the face detector's box by a px or two, and so the tracker's start: on the faces
+# clips the opening's r moves by up to 0.7 with it, so one clip's r at one start says little.
+CROPS = ((0, 0), (2, 0), (0, 2), (2, 2), (4, 0), (0, 4), (4, 2), (2, 4))
 
 
 def print_crops(clips, tracker, a):
     """Tracks each clip cropped a few ways (re-encoded, H.264 CRF 12) and prints the opening's
     and width's r against the uncropped clip's landmarks (measures that a crop does not move)."""
-    print(f"\nthe clips cropped {a.crops} ways (4 px narrower and shorter, at the offsets listed): "
+    print(f"\nthe clips cropped {a.crops} ways (6 px narrower and shorter, at CROPS' offsets): "
           "opening r each, then mean and min; width r mean")
     means = {"GRID": [], "faces": []}
     for clip in clips:
@@ -254,7 +255,7 @@ def print_crops(clips, tracker, a):
             cropped = os.path.join(a.work, f"{name}.crop{dx}{dy}.mp4")
             if not os.path.isfile(cropped) or os.path.getmtime(cropped) < os.path.getmtime(clip):
                 r = subprocess.run(["ffmpeg", "-nostdin", "-v", "error", "-y", "-i", clip, "-vf",
-                                    f"crop=iw-4:ih-4:{dx}:{dy}", "-c:v", "libx264", "-crf", "12", "-an",
+                                    f"crop=iw-6:ih-6:{dx}:{dy}", "-c:v", "libx264", "-crf", "12", "-an",
                                     cropped], capture_output=True, text=True)
                 if r.returncode != 0:
                     fail(f"{clip}: ffmpeg could not crop it: {r.stderr.strip()}")
