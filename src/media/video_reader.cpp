@@ -327,6 +327,7 @@ class DecodedSource final : public FrameSource {
                                    ": they are read as they are");
           deinterlacer_.reset();
           deinterlace_ = Deinterlace::kOff;
+          gives_fields_ = false;
           Deliver(frame_.get(), index, pts_ms, out);
           av_frame_unref(frame_.get());
           return true;

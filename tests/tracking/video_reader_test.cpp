@@ -421,6 +421,34 @@ TEST(VideoReader, JoinedInterlacedRecordingsKeepEveryFrame) {
   }
 }
 
+// Interlaced frames that bwdif cannot take (fewer than 4 rows) are read as they are, and
+// said so: one frame per frame, at the frame rate, even when fields were asked for (the
+// rate read 50 frames/s for these 25 before).
+TEST(VideoReader, InterlacedFramesBwdifCannotTakeAreReadAsTheyAre) {
+  if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
+  ScratchDir dir;
+  const fs::path tiny = dir.path() / "tiny.mkv";
+  ASSERT_TRUE(RunFfmpeg("-f lavfi -i testsrc=size=32x2:rate=25 -frames:v 6 -c:v rawvideo -pix_fmt yuv420p "
+                        "-field_order tt '" + tiny.string() + "'"));
+  FrameSourceOptions options;
+  options.format = PixelFormat::kGray8;
+  options.deinterlace = Deinterlace::kFields;
+  auto source = OpenFrameSource(tiny.string(), options);
+  VideoFrame frame;
+  long count = 0;
+  while (source->Next(&frame)) {
+    EXPECT_EQ(frame.frame_index, count);
+    EXPECT_NEAR(frame.pts_ms, 40.0 * static_cast<double>(count), 0.01);
+    EXPECT_EQ(frame.height, 2);
+    ++count;
+  }
+  EXPECT_EQ(count, 6);
+  EXPECT_NEAR(source->nominal_fps(), 25.0, 0.01);
+  const std::vector<std::string>& messages = source->report().messages;
+  ASSERT_EQ(messages.size(), 1u);
+  EXPECT_NE(messages[0].find("read as they are"), std::string::npos) << messages[0];
+}
+
 // A capture card gives woven interlaced buffers (V4L2_FIELD_INTERLACED*) though the V4L2
 // source asks for progressive frames: what the source makes of each buffer (CaptureFrames)
 // deinterlaces them as `ffmpeg -vf bwdif` does the same bytes, in either field order, one
