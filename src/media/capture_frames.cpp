@@ -14,12 +14,7 @@ extern "C" {
 namespace dvm::media {
 namespace {
 
-constexpr size_t kMaxMessages = 20;
 constexpr AVRational kMicroseconds = {1, 1000000};
-
-void AddMessage(FrameSourceReport* report, std::string message) {
-  if (report->messages.size() < kMaxMessages) report->messages.push_back(std::move(message));
-}
 
 }  // namespace
 
@@ -49,15 +44,15 @@ CaptureFrames::CaptureFrames(std::string name, const CaptureLayout& layout, Pixe
     const char* order = layout_.bottom_field_first ? "bottom field first" : "top field first";
     switch (deinterlace_) {
       case Deinterlace::kFrames:
-        AddMessage(report_, "'" + name_ + "': the camera gives interlaced frames (" + order +
+        report_->AddMessage("'" + name_ + "': the camera gives interlaced frames (" + order +
                                 "): deinterlaced (bwdif), one frame per frame, at its first field's time");
         break;
       case Deinterlace::kFields:
-        AddMessage(report_, "'" + name_ + "': the camera gives interlaced frames (" + order +
+        report_->AddMessage("'" + name_ + "': the camera gives interlaced frames (" + order +
                                 "): deinterlaced (bwdif), one frame per field, at twice the frame rate");
         break;
       case Deinterlace::kOff:
-        AddMessage(report_, "'" + name_ + "': the camera gives interlaced frames (" + order +
+        report_->AddMessage("'" + name_ + "': the camera gives interlaced frames (" + order +
                                 "): read as they are (a moving mouth's two fields comb its edges)");
         break;
     }
@@ -90,7 +85,7 @@ void CaptureFrames::Add(const std::uint8_t* bytes, std::size_t bytes_used, long 
     packet_->size = 0;
     if (status < 0) {
       ++report_->frames_damaged;
-      AddMessage(report_, "'" + name_ + "': MJPEG frame " + std::to_string(index) + " did not decode (" +
+      report_->AddMessage("'" + name_ + "': MJPEG frame " + std::to_string(index) + " did not decode (" +
                               AvErrorText(status) + "): skipped");
       return;
     }

@@ -107,10 +107,8 @@ class V4l2Source final : public FrameSource {
     if (first_time_ms_ < 0) first_time_ms_ = time_ms;
     if ((newest.flags & V4L2_BUF_FLAG_ERROR) != 0) {
       ++report_.frames_damaged;
-      if (report_.messages.size() < 20) {
-        report_.messages.push_back("'" + name_ + "': frame " + std::to_string(newest.sequence) +
-                                   " flagged as damaged by the driver: skipped");
-      }
+      report_.AddMessage("'" + name_ + "': frame " + std::to_string(newest.sequence) +
+                         " flagged as damaged by the driver: skipped");
     } else {
       frames_->Add(static_cast<const uint8_t*>(buffers_[newest.index].start), newest.bytesused,
                    static_cast<long>(newest.sequence - first_sequence_), time_ms - first_time_ms_, &ready_);
@@ -191,7 +189,7 @@ class V4l2Source final : public FrameSource {
         return;
       }
       default:
-        report_.messages.push_back("'" + name_ + "': the camera gives each field on its own (V4L2 field order " +
+        report_.AddMessage("'" + name_ + "': the camera gives each field on its own (V4L2 field order " +
                                    std::to_string(field) + "), not whole frames: read as they come");
         return;
     }

@@ -30,12 +30,6 @@ extern "C" {
 namespace dvm::media {
 namespace {
 
-constexpr size_t kMaxMessages = 20;
-
-void AddMessage(FrameSourceReport* report, std::string message) {
-  if (report->messages.size() < kMaxMessages) report->messages.push_back(std::move(message));
-}
-
 // How a player shows the stream's stored frames, from its display matrix: a quarter turn
 // for a phone's portrait recording (landscape frames), a mirror for some front cameras.
 // One of the eight axis-aligned orientations, as where a stored pixel (x, y) of a w×h
@@ -200,7 +194,7 @@ class DecodedSource final : public FrameSource {
     }
     std::string turn_note;
     orientation_ = DisplayOrientation(stream, &turn_note);
-    if (!turn_note.empty()) AddMessage(&report_, "'" + name_ + "': " + turn_note);
+    if (!turn_note.empty()) report_.AddMessage("'" + name_ + "': " + turn_note);
     packet_.reset(av_packet_alloc());
     frame_.reset(av_frame_alloc());
     shown_.reset(av_frame_alloc());
@@ -243,7 +237,7 @@ class DecodedSource final : public FrameSource {
         // A truncated or garbled tail ends the stream; what was decoded stands.
         if (status != AVERROR_EOF) {
           ++report_.frames_damaged;
-          AddMessage(&report_, "'" + name_ + "': unreadable data after frame " +
+          report_.AddMessage("'" + name_ + "': unreadable data after frame " +
                                    std::to_string(next_index_) + ": stopped there");
         }
         avcodec_send_packet(codec_context_.get(), nullptr);
@@ -261,7 +255,7 @@ class DecodedSource final : public FrameSource {
       if (sent >= 0) ++packets_sent_;
       if (sent < 0 && sent != AVERROR(EAGAIN)) {
         ++report_.frames_damaged;
-        AddMessage(&report_, "'" + name_ + "': damaged packet" +
+        report_.AddMessage("'" + name_ + "': damaged packet" +
                                  (pts == AV_NOPTS_VALUE ? std::string()
                                                         : " at " + FormatMs(PtsToMs(pts))) +
                                  " skipped (" + AvErrorText(sent) + ")");
@@ -276,7 +270,7 @@ class DecodedSource final : public FrameSource {
       if (status == AVERROR(EAGAIN) || status == AVERROR_EOF) return false;
       if (status < 0) {
         ++report_.frames_damaged;
-        AddMessage(&report_, "'" + name_ + "': frame " + std::to_string(next_index_) +
+        report_.AddMessage("'" + name_ + "': frame " + std::to_string(next_index_) +
                                  " could not be decoded (" + AvErrorText(status) + ")");
         continue;
       }
@@ -297,7 +291,7 @@ class DecodedSource final : public FrameSource {
                            (frame_->flags & AV_FRAME_FLAG_CORRUPT) != 0;
       if (corrupt) {
         ++report_.frames_damaged;
-        AddMessage(&report_, "'" + name_ + "': frame " + std::to_string(index) + " at " +
+        report_.AddMessage("'" + name_ + "': frame " + std::to_string(index) + " at " +
                                  FormatMs(pts_ms) + " is damaged: skipped");
         av_frame_unref(frame_.get());
         continue;
@@ -305,7 +299,7 @@ class DecodedSource final : public FrameSource {
       if (frame_->interlaced_frame != 0 && !said_interlaced_) {
         said_interlaced_ = true;
         if (deinterlace_ == Deinterlace::kOff) {
-          AddMessage(&report_, "'" + name_ + "': " + InterlacedNote());
+          report_.AddMessage("'" + name_ + "': " + InterlacedNote());
         } else {
           deinterlacer_ = std::make_unique<Deinterlacer>(deinterlace_ == Deinterlace::kFields
                                                              ? Deinterlacer::Rate::kFields
@@ -323,7 +317,7 @@ class DecodedSource final : public FrameSource {
         } catch (const std::runtime_error& e) {
           if (!first) throw std::runtime_error("'" + name_ + "': " + e.what());
           // bwdif cannot take these frames at all (too few rows): as they are, then.
-          AddMessage(&report_, "'" + name_ + "': frames are interlaced, but " + e.what() +
+          report_.AddMessage("'" + name_ + "': frames are interlaced, but " + e.what() +
                                    ": they are read as they are");
           deinterlacer_.reset();
           deinterlace_ = Deinterlace::kOff;
@@ -333,7 +327,7 @@ class DecodedSource final : public FrameSource {
           return true;
         }
         av_frame_unref(frame_.get());
-        if (first) AddMessage(&report_, "'" + name_ + "': " + InterlacedNote());
+        if (first) report_.AddMessage("'" + name_ + "': " + InterlacedNote());
         if (ReceiveDeinterlaced(out)) return true;
         continue;
       }
@@ -365,7 +359,7 @@ class DecodedSource final : public FrameSource {
     SquarePixelSize(picture->width, picture->height, sar.num, sar.den, &width, &height);
     if ((width != picture->width || height != picture->height) && !said_resampled_) {
       said_resampled_ = true;
-      AddMessage(&report_, "'" + name_ + "': its pixels are " + std::to_string(sar.num) + ":" +
+      report_.AddMessage("'" + name_ + "': its pixels are " + std::to_string(sar.num) + ":" +
                                std::to_string(sar.den) + ", not square: frames are resampled from " +
                                std::to_string(picture->width) + "×" + std::to_string(picture->height) +
                                " to " + std::to_string(width) + "×" + std::to_string(height) +

@@ -61,6 +61,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dvm::media {
@@ -103,7 +104,13 @@ struct FrameSourceReport {
   long frames_delivered = 0;
   long frames_damaged = 0;  // rejected or corrupt frames (and packets) skipped
   long frames_dropped = 0;  // live mode: frames skipped because the consumer was behind
-  std::vector<std::string> messages;  // the first few damage reports, one line each
+  std::vector<std::string> messages;  // the first few reports (damage, notes), one line each
+
+  // Appends a line to `messages`, unless it holds kMaxMessages already.
+  void AddMessage(std::string message) {
+    if (messages.size() < kMaxMessages) messages.push_back(std::move(message));
+  }
+  static constexpr size_t kMaxMessages = 20;
 };
 
 class FrameSource {
