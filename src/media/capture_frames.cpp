@@ -41,25 +41,10 @@ CaptureFrames::CaptureFrames(std::string name, const CaptureLayout& layout, Pixe
     ThrowIfAvError(avcodec_open2(decoder_.get(), codec, nullptr), "cannot open the MJPEG decoder");
   }
   if (layout_.woven) {
-    const char* order = layout_.bottom_field_first ? "bottom field first" : "top field first";
-    switch (deinterlace_) {
-      case Deinterlace::kFrames:
-        report_->AddMessage("'" + name_ + "': the camera gives interlaced frames (" + order +
-                                "): deinterlaced (bwdif), one frame per frame, at its first field's time");
-        break;
-      case Deinterlace::kFields:
-        report_->AddMessage("'" + name_ + "': the camera gives interlaced frames (" + order +
-                                "): deinterlaced (bwdif), one frame per field, at twice the frame rate");
-        break;
-      case Deinterlace::kOff:
-        report_->AddMessage("'" + name_ + "': the camera gives interlaced frames (" + order +
-                                "): read as they are (a moving mouth's two fields comb its edges)");
-        break;
-    }
-    if (deinterlace_ != Deinterlace::kOff) {
-      deinterlacer_ = std::make_unique<Deinterlacer>(
-          deinterlace_ == Deinterlace::kFields ? Deinterlacer::Rate::kFields : Deinterlacer::Rate::kFrames);
-    }
+    report_->AddMessage("'" + name_ + "': the camera gives interlaced frames (" +
+                        (layout_.bottom_field_first ? "bottom field first" : "top field first") +
+                        "): " + DeinterlaceNote(deinterlace_));
+    deinterlacer_ = Deinterlacer::For(deinterlace_);
   }
 }
 

@@ -14,6 +14,30 @@ extern "C" {
 
 namespace dvm::media {
 
+std::unique_ptr<Deinterlacer> Deinterlacer::For(Deinterlace mode) {
+  switch (mode) {
+    case Deinterlace::kFrames:
+      return std::make_unique<Deinterlacer>(Rate::kFrames);
+    case Deinterlace::kFields:
+      return std::make_unique<Deinterlacer>(Rate::kFields);
+    case Deinterlace::kOff:
+      break;
+  }
+  return nullptr;
+}
+
+const char* DeinterlaceNote(Deinterlace mode) {
+  switch (mode) {
+    case Deinterlace::kFrames:
+      return "deinterlaced (bwdif), one frame per frame, at its first field's time";
+    case Deinterlace::kFields:
+      return "deinterlaced (bwdif), one frame per field, at twice the frame rate";
+    case Deinterlace::kOff:
+      break;
+  }
+  return "read as they are (a moving mouth shows both fields' lines, which the lip fit takes for edges)";
+}
+
 void Deinterlacer::Free() {
   graph_.reset();
   source_ = nullptr;

@@ -19,8 +19,10 @@
 //   deinterlacer.Flush();                           // at the end, then Receive the rest
 
 #include <deque>
+#include <memory>
 
 #include "media/av_handles.h"
+#include "media/video_reader.h"
 
 extern "C" {
 #include <libavutil/rational.h>
@@ -33,6 +35,8 @@ class Deinterlacer {
   enum class Rate { kFrames, kFields };
 
   explicit Deinterlacer(Rate rate) : rate_(rate) {}
+  // The deinterlacer `mode` asks for: none for Deinterlace::kOff.
+  static std::unique_ptr<Deinterlacer> For(Deinterlace mode);
 
   // Sends a decoded frame numbered `index`, shown at `time_ms` (its pts in `time_base`,
   // which must not change); the frame is referenced, not taken (its `opaque` is set to
@@ -73,5 +77,10 @@ class Deinterlacer {
   int width_ = 0, height_ = 0, format_ = -1;
   std::deque<FramePtr> ready_;  // given out by a graph that was replaced
 };
+
+// What is done with interlaced frames in `mode`, as the reports say it after saying that
+// frames are interlaced: "deinterlaced (bwdif), one frame per frame, at its first field's
+// time", "… one frame per field, at twice the frame rate" or "read as they are (…)".
+const char* DeinterlaceNote(Deinterlace mode);
 
 }  // namespace dvm::media

@@ -301,9 +301,7 @@ class DecodedSource final : public FrameSource {
         if (deinterlace_ == Deinterlace::kOff) {
           report_.AddMessage("'" + name_ + "': " + InterlacedNote());
         } else {
-          deinterlacer_ = std::make_unique<Deinterlacer>(deinterlace_ == Deinterlace::kFields
-                                                             ? Deinterlacer::Rate::kFields
-                                                             : Deinterlacer::Rate::kFrames);
+          deinterlacer_ = Deinterlacer::For(deinterlace_);
           gives_fields_ = deinterlace_ == Deinterlace::kFields;
         }
       }
@@ -379,16 +377,7 @@ class DecodedSource final : public FrameSource {
   }
 
   std::string InterlacedNote() const {
-    switch (deinterlace_) {
-      case Deinterlace::kFrames:
-        return "frames are interlaced: deinterlaced (bwdif), one frame per frame, at its first field's time";
-      case Deinterlace::kFields:
-        return "frames are interlaced: deinterlaced (bwdif), one frame per field, at twice the frame rate";
-      case Deinterlace::kOff:
-        break;
-    }
-    return "frames are interlaced and read as they are, as asked: a moving mouth shows both fields' "
-           "lines, which the lip fit takes for edges";
+    return std::string("frames are interlaced: ") + DeinterlaceNote(deinterlace_);
   }
 
   // Why not even the first packet of a stream whose header could be read. An MP4 or
