@@ -34,8 +34,7 @@ int main(int argc, char** argv) {
       },
       [&] {
         dvm::pipeline::BuildOptions build;
-        dvm::app::ApplyRoi(roi_text, &build.measure);
-        build.measure.deinterlace = dvm::app::DeinterlaceMode(deinterlace);
+        dvm::app::ApplyMeasureOptions(roi_text, deinterlace, &build.measure);
         dvm::media::SilenceLibavLog();
         const auto model = dvm::io::ReadModel(model_path);
         const auto manifest = dvm::pipeline::ReadManifest(manifest_path);

@@ -45,6 +45,9 @@ void AddRoiOption(CLI::App& app, std::string& roi_text) {
                  "a detected face");
 }
 
+namespace {
+
+// Sets measure.use_roi and measure.roi from the text (empty: leaves them); UsageError.
 void ApplyRoi(const std::string& roi_text, pipeline::MeasureOptions* measure) {
   if (roi_text.empty()) return;
   tracking::MouthRegionPx roi;
@@ -57,9 +60,12 @@ void ApplyRoi(const std::string& roi_text, pipeline::MeasureOptions* measure) {
   measure->roi = roi;
 }
 
-void ApplyMeasureOptions(const TrainCliOptions& options, pipeline::MeasureOptions* measure) {
-  ApplyRoi(options.roi, measure);
-  measure->deinterlace = DeinterlaceMode(options.deinterlace);
+}  // namespace
+
+void ApplyMeasureOptions(const std::string& roi_text, const std::string& deinterlace,
+                         pipeline::MeasureOptions* measure) {
+  ApplyRoi(roi_text, measure);
+  measure->deinterlace = DeinterlaceMode(deinterlace);
 }
 
 pipeline::BuildResult BuildAndReport(const std::string& command, const pipeline::Manifest& manifest,

@@ -30,10 +30,9 @@ void AddTrainOptions(CLI::App& app, TrainCliOptions& options);
 
 // --roi x,y,w,h: where the tracker searches the mouth instead of below a detected face.
 void AddRoiOption(CLI::App& app, std::string& roi_text);
-// Sets measure.use_roi and measure.roi from the text (empty: leaves them); UsageError.
-void ApplyRoi(const std::string& roi_text, pipeline::MeasureOptions* measure);
 // Sets how `measure` reads the videos from --roi and --deinterlace; UsageError.
-void ApplyMeasureOptions(const TrainCliOptions& options, pipeline::MeasureOptions* measure);
+void ApplyMeasureOptions(const std::string& roi_text, const std::string& deinterlace,
+                         pipeline::MeasureOptions* measure);
 
 // The exit-status paragraph of --help for train and batch.
 extern const char* const kBadLinesHelp;
