@@ -17,6 +17,27 @@ constexpr int kStartRounds = 3;
 // through less red lip pixels (MouthFinder::FindMouth's `grow`) is tried too, and the
 // more confident start kept.
 constexpr double kSureStartConfidence = 0.5;
+// A start's closed lips (both outer heights less the gap) are between these shares of its
+// width thick. The landmark net's lips on GRID's 11 speakers and the two faces clips are
+// 0.25–0.47 of the width (1st to 99th percentile of every frame), this tracker's fits on
+// GRID 0.16–0.72. A start beyond has fitted something else: on GRID's lwbsza, cut 6 px
+// smaller at two of compare.py's eight offsets, the blob grown for a shadowed upper lip
+// (see kSureStartConfidence) fitted a template 1.26 times as tall as wide, more confident
+// (0.63) than the lips' own start (0.50), and the whole clip was tracked so (0.9–1.4 of
+// the width thick), its opening's r against the landmarks 0.47 and 0.24 (0.78–0.81 on
+// the other crops, and 0.80 and 0.78 on these two now). Such a start is taken only
+// when no candidate is both plausible and confident enough: on the faces clips every
+// candidate may fit the dark gap between pale lips as the lips (0.03–0.10 of the width),
+// and a start there still tracks the gap's opening.
+constexpr double kThinnestStartLips = 0.15;
+constexpr double kThickestStartLips = 0.8;
+
+bool PlausibleStart(const LipTemplate& lips) {
+  const double closed = lips.outer_upper_px + lips.outer_lower_px - lips.opening_px();
+  const double width = 2.0 * lips.half_width_px;
+  return closed >= kThinnestStartLips * width && closed <= kThickestStartLips * width;
+}
+
 // A start's corner line lies within this of the image's horizontal. The frontal-face
 // cascade finds faces within about 15° of upright, and a mouth that turns further turns
 // while it is tracked, not at a start. A start turned past it has fitted something else:
@@ -87,10 +108,12 @@ bool LipTracker::Start(const cv::Mat& bgr) {
   if (face) candidates.push_back(MouthFinder::GuessFromFace(bgr, *face));
   // Each candidate in turn (the lip-coloured blob first, the face's proportions as the
   // fallback): colours from its first guess, then fits that relearn colours from
-  // themselves; the first confident enough is taken. (Not the most confident: a dark gap
-  // between the lips contrasts with skin more than a pale lower lip does.)
+  // themselves; the first that is confident enough and plausibly shaped (PlausibleStart)
+  // is taken. (Not the most confident: a dark gap between the lips contrasts with skin
+  // more than a pale lower lip does.) Failing that, the most confident.
   FitResult best;
   LipColourModel best_colours;
+  bool best_sure = false;  // confident enough and plausible
   auto try_start = [&](const MouthStart& start) {
     LipColourModel colours;
     if (!colours.Learn(start.samples, 1.0)) return;
@@ -103,16 +126,18 @@ bool LipTracker::Start(const cv::Mat& bgr) {
     }
     fit = fitter_.Fit(bgr, colours, lips, nullptr);
     if (std::abs(fit.lips.angle_rad) > kMostTurnedStartRad) return;
-    if (fit.confidence > best.confidence) {
+    const bool sure = fit.confidence >= options_.start_confidence && PlausibleStart(fit.lips);
+    if (sure > best_sure || (sure == best_sure && fit.confidence > best.confidence)) {
       best = fit;
       best_colours = colours;
+      best_sure = sure;
     }
   };
   for (const MouthStart& start : candidates) {
     try_start(start);
-    if (best.confidence >= options_.start_confidence) break;
+    if (best_sure) break;
   }
-  if (best.confidence < kSureStartConfidence) {
+  if (best.confidence < kSureStartConfidence || !best_sure) {
     if (std::optional<MouthStart> grown = MouthFinder::FindMouth(bgr, region, /*grow=*/true)) try_start(*grown);
   }
   if (best.confidence < options_.start_confidence) return false;

@@ -285,6 +285,40 @@ TEST(TrackVideo, NeverLosesTheMouthOnGrid) {
   EXPECT_EQ(clips, 11);
 }
 
+// GRID's lwbsza cut 6 px narrower and shorter (2 px off the top), as `compare.py --crops`
+// cuts it. The lips' own start there is unsure (confidence 0.50), so the blob grown for a
+// shadowed upper lip is tried too, and it fitted a template taller than wide, more
+// confident (0.63): the whole clip was tracked so, its lips 0.84–1.39 of its width thick
+// (the median 1.23; the landmark net's 0.29–0.36) and 29 px wide. Starts that shaped are
+// no longer taken while a plausible one is confident enough: the lips are 0.35–0.64 of the
+// width thick (median 0.50) and 35 px wide (the net's 33).
+TEST(TrackVideo, DoesNotStartOnATemplateTallerThanAnyMouth) {
+  const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "grid" / "lwbsza.mpg";
+  if (!fs::exists(clip) || std::system("ffmpeg -version > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "no shared media or no ffmpeg";
+  }
+  ScratchDir dir;
+  const fs::path cut = dir.path() / "cut.mp4";
+  const std::string command = "ffmpeg -nostdin -v error -y -i '" + clip.string() +
+                              "' -vf crop=iw-6:ih-6:0:2 -c:v libx264 -crf 12 -an '" + cut.string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  TrackVideoOptions options;
+  options.input = cut.string();
+  const TrackVideoResult result = TrackVideo(options);
+  ASSERT_EQ(result.frames, 75);
+  EXPECT_EQ(result.lost_frames, 0);
+  std::vector<double> thickness, width;
+  for (const io::TrackFrame& f : result.track.frames) {
+    thickness.push_back((f.values[2] + f.values[3] - f.values[1]) / f.values[0]);
+    width.push_back(f.values[0]);
+  }
+  std::sort(thickness.begin(), thickness.end());
+  std::sort(width.begin(), width.end());
+  EXPECT_LT(thickness.back(), 0.8);
+  EXPECT_LT(thickness[thickness.size() / 2], 0.6);
+  EXPECT_GT(width[width.size() / 2], 32.0);
+}
+
 // GRID's bbaf2n stored another way by ffmpeg (each command's `{in}` and `{out}` the files
 // it reads and writes, the first reading the clip), tracked, against the clip itself:
 // frames, lost frames and the mean absolute differences of width, opening and centre.
