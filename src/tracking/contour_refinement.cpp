@@ -694,12 +694,19 @@ CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
 // the most interior-like level (0 lip, 1 interior) of the central columns' mean profile in
 // the window, `hue_drop` the largest fall of that profile's redness (R − G)/(R + G + B)
 // below the lips' just outside it, as a share of the lips' (0 when the lips are not red
-// enough to tell): see Fit for why these, not the mass, say whether lips are closed.
-ThinGap ReadThinGap(const Patch& patch, const Geometry& g) {
+// enough to tell): see Fit for why these, not the mass, say whether lips are closed;
+// `hue_mass_px` that fall integrated across the window. The window is centred `shift` px
+// below the template's seam.
+namespace {
+
+// A window off the seam is kept only where the lips' redness falls this much more.
+constexpr double kSeamHueMargin = 0.05;
+
+ThinGap ReadThinGapAt(const Patch& patch, const Geometry& g, double shift) {
   const double upper_lip = g.upper - g.inner_upper, lower_lip = g.lower - g.inner_lower;
   const double guard = std::clamp(0.6 * std::min(upper_lip, lower_lip) - 1.0, 1.0, 3.0);
   const double opening = std::max(0.0, g.inner_upper + g.inner_lower);
-  const double mid_v = 0.5 * (g.inner_lower - g.inner_upper);
+  const double mid_v = 0.5 * (g.inner_lower - g.inner_upper) + shift;
   const double reach = std::max(1.0 * patch.step, 0.12 * g.half);
   const double band = 1.0;
   constexpr int kProfileSteps = 32;
@@ -751,8 +758,24 @@ ThinGap ReadThinGap(const Patch& patch, const Geometry& g) {
   lip_redness /= count;
   gap.hue_known = lip_redness >= kMinLipRedness;
   if (gap.hue_known) {
+    const double dv = (opening + 2.0 * guard) / kProfileSteps;
     for (int k = 0; k < kProfileSteps; ++k) {
-      gap.hue_drop = std::max(gap.hue_drop, (lip_redness - redness[k] / count) / lip_redness);
+      const double drop = (lip_redness - redness[k] / count) / lip_redness;
+      gap.hue_drop = std::max(gap.hue_drop, drop);
+      gap.hue_mass_px += std::max(0.0, drop) * dv;
+    }
+  }
+  return gap;
+}
+
+}  // namespace
+
+ThinGap ReadThinGap(const Patch& patch, const Geometry& g, double reach_px) {
+  ThinGap gap = ReadThinGapAt(patch, g, 0.0);
+  for (double shift = 0.5; shift <= reach_px + 1e-9; shift += 0.5) {
+    for (double signed_shift : {-shift, shift}) {
+      const ThinGap at = ReadThinGapAt(patch, g, signed_shift);
+      if (at.hue_drop > gap.hue_drop + kSeamHueMargin) gap = at;
     }
   }
   return gap;

@@ -32,14 +32,17 @@ struct CornerTip {
 };
 CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side);
 
-// What the central columns show of a gap too thin for the template's contours.
+// What the central columns show of a gap too thin for the template's contours, in a
+// window around the template's seam, or, given `reach_px`, around the line within that
+// many px of it (in 0.5 px steps) where the lips' redness falls most.
 struct ThinGap {
   double mass_px = 0.0;    // the interior's dark (or bright) mass across the gap, px
   double peak = 0.0;       // the most interior-like level there (0 lip, 1 interior)
   double hue_drop = 0.0;   // the largest fall of redness below the lips' own there, as a share of it
   bool hue_known = false;  // the lips are red enough for hue_drop to say anything
+  double hue_mass_px = 0.0;  // that fall of redness integrated across the window, px
 };
-ThinGap ReadThinGap(const Patch& patch, const Geometry& g);
+ThinGap ReadThinGap(const Patch& patch, const Geometry& g, double reach_px = 0.0);
 
 // How clearly lip colour lies inside the outer contour and skin outside it, 0 to 1.
 double Confidence(const Patch& patch, const Geometry& g);

@@ -46,6 +46,13 @@ constexpr double kKeptHuePeak = 0.70;
 constexpr double kKeptHueDrop = 0.1;
 constexpr double kOpenGapHueDrop = 0.3;
 
+// The closed-lips test of Fit reads the gap up to this share of the half-width from the
+// template's seam (and at most half of either lip's thickness), where the lips' redness falls
+// most. On the 400 px mouth of a 3840×2160 photo render (99 frames) 1.2–1.8 px gaps with
+// teeth in them read closed, the opening's MAE 0.514 px; 0.464 now, with the hue's mass
+// below. (At 0.03 a 40 px mouth is searched 0.5 px either way.)
+constexpr double kSeamSearchShare = 0.03;
+
 // The closed-lips test of Fit on what the central columns show of a thin gap.
 bool ThinGapIsOpen(const ThinGap& gap) {
   const double needed = gap.hue_known && gap.hue_drop < kKeptHueDrop ? kKeptHuePeak : kOpenGapPeak;
@@ -505,9 +512,20 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     current.inner_upper_px = std::min(inner_upper, current.outer_upper_px - MinLip(current.outer_upper_px, half));
     current.inner_lower_px = std::min(inner_lower, current.outer_lower_px - MinLip(current.outer_lower_px, half));
   } else {
-    const ThinGap gap = ReadThinGap(patch, g);
+    // The seam the template holds between closed lips is where the last open gap left it:
+    // on 400 px mouths at 3840×2160 it lay 1.5–4.5 px from the line of teeth a 1–2 px gap
+    // shows, and a window centred on it missed the line (see kSeamSearchShare).
+    const double seam_reach = std::min({kSeamSearchShare * g.half, 0.5 * (g.upper - g.inner_upper),
+                                        0.5 * (g.lower - g.inner_lower)});
+    const ThinGap gap = ReadThinGap(patch, g, seam_reach);
     const double region_weight = std::clamp(opening - (kSmallOpeningPx - 1.0), 0.0, 1.0);
-    double small = region_weight * opening + (1.0 - region_weight) * gap.mass_px;
+    // Teeth in a 1–2 px gap scarcely move the interior score (blurred with the lips' dark
+    // rims they are about as bright as lip), but their redness falls, and by as much as the
+    // gap is wide: where the interior score sees too little to open the lips and the hue
+    // says they are open, the redness lost across the window stands for the gap.
+    double mass = gap.mass_px;
+    if (mass < options_.closure_threshold_px && gap.hue_drop >= kOpenGapHueDrop) mass = gap.hue_mass_px;
+    double small = region_weight * opening + (1.0 - region_weight) * mass;
     // Closed lips are shadowed towards their seam: darkness as broad and, by mass, as large
     // as a 1–2 px gap's on a wide mouth, but never as deep. Under a blur of σ a gap of w
     // px darkens its middle by erf(w / (2√2 σ)) of the interior's contrast (≈ 0.5 at

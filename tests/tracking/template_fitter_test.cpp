@@ -112,6 +112,33 @@ TEST(TemplateFitter, TeethUnderADarkUpperLipAreInsideTheMouth) {
   EXPECT_NEAR(fit.measures.upper_px, m.upper_px, 1.0);
 }
 
+// Teeth in a 1.6 px gap of a 400 px mouth, fitted again from the fit with its closed seam
+// moved 3 px off the line of teeth (where a closing gap may leave it). Before the closed-
+// lips test looked beyond the seam, the window around it missed the line and the lips
+// read closed (0 px from either side); now 1.74–1.75 px, as from the seam itself (1.83).
+// Under more blur the interior score sees nothing of that line, and the lips read closed
+// wherever the seam was; now its hue opens them (0.86 px).
+TEST(TemplateFitter, AThinGapOffTheSeamIsFoundByItsHue) {
+  auto refit = [](double blur, double shift) {
+    const DrawnMouth m = Mouth(400, 1.6);
+    DrawOptions options;
+    options.blur_sigma_px = blur;
+    options.noise_sigma = 2.0;
+    cv::RNG rng(3);
+    const cv::Mat frame = DrawMouthFrame(m, options, cv::Size(960, 720), &rng);
+    const FitResult fit = FitFromScratch(frame, m);
+    LipColourModel colours;
+    EXPECT_TRUE(colours.Learn(TemplateFitter::SampleColours(frame, fit.lips), 1.0));
+    LipTemplate start = fit.lips;
+    const double seam = 0.5 * (start.inner_lower_px - start.inner_upper_px) + shift;
+    start.inner_upper_px = -seam;
+    start.inner_lower_px = seam;
+    return TemplateFitter().Fit(frame, colours, start, &start).measures.opening_px;
+  };
+  for (double shift : {-3.0, 0.0, 3.0}) EXPECT_NEAR(refit(0.7, shift), 1.6, 0.5) << "seam moved " << shift << " px";
+  EXPECT_GT(refit(1.2, 0.0), 0.5);
+}
+
 // An 80 px mouth 10 px open on a 192×144 frame (drawn with `options`), fitted from scratch,
 // and the colours learned from that fit.
 struct FittedFrame {
