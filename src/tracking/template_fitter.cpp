@@ -47,10 +47,10 @@ constexpr double kKeptHueDrop = 0.1;
 constexpr double kOpenGapHueDrop = 0.3;
 
 // The closed-lips test of Fit reads the gap up to this share of the half-width from the
-// template's seam (and at most half of either lip's thickness), where the lips' redness falls
-// most. On the 400 px mouth of a 3840×2160 photo render (99 frames) 1.2–1.8 px gaps with
-// teeth in them read closed, the opening's MAE 0.514 px; 0.464 now, with the hue's mass
-// below. (At 0.03 a 40 px mouth is searched 0.5 px either way.)
+// template's seam (and at most half of either lip's thickness), where the lips' redness
+// falls most. On the 400 px mouth of a 3840×2160 photo render (99 frames) 1.2–1.8 px gaps
+// with teeth in them read closed, the opening's MAE 0.514 px; 0.464 now, with the hue's
+// mass below. (At 0.03 a 40 px mouth is searched 0.5 px either way.)
 constexpr double kSeamSearchShare = 0.03;
 
 // The closed-lips test of Fit on what the central columns show of a thin gap.
