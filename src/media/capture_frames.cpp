@@ -1,5 +1,6 @@
 #include "media/capture_frames.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -40,8 +41,12 @@ CaptureFrames::CaptureFrames(std::string name, const CaptureLayout& layout, Pixe
     decoder_->thread_count = 1;
     ThrowIfAvError(avcodec_open2(decoder_.get(), codec, nullptr), "cannot open the MJPEG decoder");
   }
-  if (layout_.woven) {
+  if (layout_.sequential && layout_.mjpeg) {
+    throw std::invalid_argument("'" + name_ + "': sequential fields are read from YUYV buffers only");
+  }
+  if (layout_.woven || layout_.sequential) {
     report_->AddMessage("'" + name_ + "': the camera gives interlaced frames (" +
+                        (layout_.sequential ? "their fields one after the other, woven; " : "") +
                         (layout_.bottom_field_first ? "bottom field first" : "top field first") +
                         "): " + DeinterlaceNote(deinterlace_));
     deinterlacer_ = Deinterlacer::For(deinterlace_);
@@ -60,6 +65,7 @@ void CaptureFrames::Add(const std::uint8_t* bytes, std::size_t bytes_used, long 
     view_->format = AV_PIX_FMT_YUYV422;
     view_->data[0] = const_cast<std::uint8_t*>(bytes);
     view_->linesize[0] = layout_.bytes_per_line;
+    if (layout_.sequential) view_->data[0] = Weave(bytes);
     picture = view_.get();
   } else {
     packet_->data = const_cast<std::uint8_t*>(bytes);
@@ -86,6 +92,22 @@ void CaptureFrames::Add(const std::uint8_t* bytes, std::size_t bytes_used, long 
   } else {
     av_frame_unref(picture);
   }
+}
+
+// Even rows are the top field's, odd ones the bottom's; in the buffer the field sent first
+// lies above the other (the top field has the middle row of an odd height).
+std::uint8_t* CaptureFrames::Weave(const std::uint8_t* bytes) {
+  const size_t stride = static_cast<size_t>(layout_.bytes_per_line);
+  const int height = layout_.height;
+  rewoven_.resize(stride * static_cast<size_t>(height));
+  const int top_rows = (height + 1) / 2, bottom_rows = height / 2;
+  const int top_from = layout_.bottom_field_first ? bottom_rows : 0;
+  const int bottom_from = layout_.bottom_field_first ? 0 : top_rows;
+  for (int y = 0; y < height; ++y) {
+    const int from = (y % 2 == 0 ? top_from : bottom_from) + y / 2;
+    std::copy_n(bytes + static_cast<size_t>(from) * stride, stride, rewoven_.data() + static_cast<size_t>(y) * stride);
+  }
+  return rewoven_.data();
 }
 
 void CaptureFrames::SendToDeinterlacer(AVFrame* picture, long index, double time_ms,

@@ -4,7 +4,9 @@
 //
 // The source asks the driver for progressive frames (V4L2_FIELD_NONE), but a driver may
 // answer with woven ones (V4L2_FIELD_INTERLACED*: analogue capture cards, whose PAL and
-// NTSC signals are interlaced). Those are deinterlaced by bwdif as the video reader
+// NTSC signals are interlaced), or with both fields one after the other in the buffer
+// (V4L2_FIELD_SEQ_TB/BT, the older first; YUYV only), which are woven first. Those are
+// deinterlaced by bwdif as the video reader
 // deinterlaces interlaced files (see Deinterlace): one frame per buffer, one per field at
 // twice the rate (a buffer's second field half a frame after its first), or as they come.
 // bwdif looks one frame ahead, so a deinterlaced buffer comes out when the next one goes in:
@@ -20,6 +22,7 @@
 #include <deque>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "media/av_handles.h"
 #include "media/deinterlacer.h"
@@ -35,6 +38,7 @@ struct CaptureLayout {
   int height = 0;
   int bytes_per_line = 0;  // YUYV rows
   bool woven = false;      // both fields of an interlaced frame, line by line
+  bool sequential = false;  // both fields, the first in time all above the other (YUYV)
   bool bottom_field_first = false;
 };
 
@@ -57,6 +61,7 @@ class CaptureFrames {
   bool gives_fields() const { return deinterlacer_ != nullptr && deinterlace_ == Deinterlace::kFields; }
 
  private:
+  std::uint8_t* Weave(const std::uint8_t* bytes);  // a sequential buffer into rewoven_
   void SendToDeinterlacer(AVFrame* picture, long index, double time_ms, std::deque<VideoFrame>* out);
   void Deliver(const AVFrame* picture, long index, double time_ms, std::deque<VideoFrame>* out);
 
@@ -69,7 +74,8 @@ class CaptureFrames {
   CodecContextPtr decoder_;  // MJPEG only
   FramePtr decoded_;
   PacketPtr packet_;
-  FramePtr view_;  // YUYV: a borrowed view of the buffer
+  FramePtr view_;  // YUYV: a borrowed view of the buffer (or of rewoven_)
+  std::vector<std::uint8_t> rewoven_;  // a sequential buffer's fields, woven
   std::unique_ptr<Deinterlacer> deinterlacer_;  // woven buffers, unless Deinterlace::kOff
   FramePtr deinterlaced_;
   FrameConverter converter_;

@@ -167,9 +167,16 @@ class V4l2Source final : public FrameSource {
   // What the driver answered for the progressive frames asked of it. Woven fields
   // (analogue capture cards) are deinterlaced; V4L2_FIELD_INTERLACED leaves their order to
   // the video standard: M/NTSC (525 lines) sends the bottom field first, the others the top.
-  // Fields in buffers of their own, or one above the other, are read as they come.
+  // Fields one above the other (YUYV) are woven, then deinterlaced; fields in buffers of
+  // their own (and MJPEG ones one above the other) are read as they come.
   void ReadFieldOrder(uint32_t field, CaptureLayout* layout) {
     switch (field) {
+      case V4L2_FIELD_SEQ_TB:
+      case V4L2_FIELD_SEQ_BT:
+        if (layout->mjpeg) break;
+        layout->sequential = true;
+        layout->bottom_field_first = field == V4L2_FIELD_SEQ_BT;
+        return;
       case V4L2_FIELD_ANY:
       case V4L2_FIELD_NONE:
         return;
@@ -189,10 +196,10 @@ class V4l2Source final : public FrameSource {
         return;
       }
       default:
-        report_.AddMessage("'" + name_ + "': the camera gives each field on its own (V4L2 field order " +
-                                   std::to_string(field) + "), not whole frames: read as they come");
-        return;
+        break;
     }
+    report_.AddMessage("'" + name_ + "': the camera gives its fields apart (V4L2 field order " +
+                       std::to_string(field) + "), not woven frames: read as they come");
   }
 
   void MapBuffers() {

@@ -452,8 +452,9 @@ TEST(VideoReader, InterlacedFramesBwdifCannotTakeAreReadAsTheyAre) {
 // A capture card gives woven interlaced buffers (V4L2_FIELD_INTERLACED*) though the V4L2
 // source asks for progressive frames: what the source makes of each buffer (CaptureFrames)
 // deinterlaces them as `ffmpeg -vf bwdif` does the same bytes, in either field order, one
-// frame per buffer or one per field; off, they are read as they are. Buffers are YUYV with
-// padded rows, as drivers give them. ffmpeg is given the same 4:2:2 planes bwdif takes here
+// frame per buffer or one per field; off, they are read as they are. Buffers with the two
+// fields one after the other (V4L2_FIELD_SEQ_TB/BT: the older field's rows first) give the
+// same frames. Buffers are YUYV with padded rows, as drivers give them. ffmpeg is given the same 4:2:2 planes bwdif takes here
 // (format=yuv422p: bwdif takes no packed YUYV; for a gray output ffmpeg would convert to gray
 // before bwdif, which then rounds some interpolated edge pixels 1 level apart).
 TEST(CaptureFrames, WovenBuffersAreDeinterlacedAsFfmpegDeinterlacesThem) {
@@ -466,10 +467,11 @@ TEST(CaptureFrames, WovenBuffersAreDeinterlacedAsFfmpegDeinterlacesThem) {
     return y >= 16 && y < 32 && x >= 10 + 3 * moment && x < 30 + 3 * moment ? 200 : 60;
   };
   for (const bool bottom_first : {false, true}) {
-    std::vector<std::vector<uint8_t>> buffers;
+    std::vector<std::vector<uint8_t>> buffers, sequential_buffers;
     std::string packed;  // the same pictures without the row padding, for ffmpeg
     for (int b = 0; b < kBuffers; ++b) {
       std::vector<uint8_t> bytes(static_cast<size_t>(kStride) * kHeight, 0);
+      std::vector<uint8_t> sequential(bytes.size(), 0);
       for (int y = 0; y < kHeight; ++y) {
         const bool first_field = (y % 2 == 0) != bottom_first;
         const int moment = 2 * b + (first_field ? 0 : 1);
@@ -478,8 +480,11 @@ TEST(CaptureFrames, WovenBuffersAreDeinterlacedAsFfmpegDeinterlacesThem) {
           bytes[static_cast<size_t>(y) * kStride + 2 * x + 1] = 128;  // U, V
         }
         packed.append(reinterpret_cast<const char*>(&bytes[static_cast<size_t>(y) * kStride]), 2 * kWidth);
+        const int row = (first_field ? 0 : kHeight / 2) + y / 2;  // the first field's rows first
+        std::copy_n(&bytes[static_cast<size_t>(y) * kStride], kStride, &sequential[static_cast<size_t>(row) * kStride]);
       }
       buffers.push_back(std::move(bytes));
+      sequential_buffers.push_back(std::move(sequential));
     }
     const fs::path woven = dir.path() / "woven.yuv";
     std::ofstream(woven, std::ios::binary) << packed;
@@ -503,17 +508,21 @@ TEST(CaptureFrames, WovenBuffersAreDeinterlacedAsFfmpegDeinterlacesThem) {
       const std::vector<uint8_t> expected((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       ASSERT_EQ(expected.size(), mode.frames * kWidth * kHeight);
 
+      for (const bool sequential : {false, true}) {
+      SCOPED_TRACE(sequential ? "fields one after the other" : "fields woven");
       CaptureLayout layout;
       layout.width = kWidth;
       layout.height = kHeight;
       layout.bytes_per_line = kStride;
-      layout.woven = true;
+      layout.woven = !sequential;
+      layout.sequential = sequential;
       layout.bottom_field_first = bottom_first;
       FrameSourceReport report;
       CaptureFrames frames("v4l2:test", layout, PixelFormat::kGray8, mode.deinterlace, 25.0, &report);
       std::deque<VideoFrame> out;
+      const std::vector<std::vector<uint8_t>>& given = sequential ? sequential_buffers : buffers;
       for (int b = 0; b < kBuffers; ++b) {
-        frames.Add(buffers[static_cast<size_t>(b)].data(), buffers[static_cast<size_t>(b)].size(), b, 40.0 * b, &out);
+        frames.Add(given[static_cast<size_t>(b)].data(), given[static_cast<size_t>(b)].size(), b, 40.0 * b, &out);
         // bwdif gives a buffer out when the next one has gone in (each field of it, too).
         if (mode.deinterlace != Deinterlace::kOff) {
           EXPECT_LE(out.size(), static_cast<size_t>(b) * (mode.frames / kBuffers));
@@ -539,6 +548,7 @@ TEST(CaptureFrames, WovenBuffersAreDeinterlacedAsFfmpegDeinterlacesThem) {
       EXPECT_NE(report.messages[0].find(mode.said), std::string::npos) << report.messages[0];
       EXPECT_NE(report.messages[0].find(bottom_first ? "bottom field first" : "top field first"), std::string::npos)
           << report.messages[0];
+      }
     }
   }
 }
