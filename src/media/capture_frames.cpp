@@ -41,10 +41,14 @@ CaptureFrames::CaptureFrames(std::string name, const CaptureLayout& layout, Pixe
     decoder_->thread_count = 1;
     ThrowIfAvError(avcodec_open2(decoder_.get(), codec, nullptr), "cannot open the MJPEG decoder");
   }
-  if (layout_.sequential && layout_.mjpeg) {
-    throw std::invalid_argument("'" + name_ + "': sequential fields are read from YUYV buffers only");
+  if ((layout_.sequential || layout_.alternate) && layout_.mjpeg) {
+    throw std::invalid_argument("'" + name_ + "': fields apart are read from YUYV buffers only");
   }
-  if (layout_.woven || layout_.sequential) {
+  if (layout_.alternate) {
+    report_->AddMessage("'" + name_ + "': the camera gives each field of its interlaced frames in a buffer "
+                        "of its own (paired and woven): " + DeinterlaceNote(deinterlace_));
+    deinterlacer_ = Deinterlacer::For(deinterlace_);
+  } else if (layout_.woven || layout_.sequential) {
     report_->AddMessage("'" + name_ + "': the camera gives interlaced frames (" +
                         (layout_.sequential ? "their fields one after the other, woven; " : "") +
                         (layout_.bottom_field_first ? "bottom field first" : "top field first") +
@@ -59,14 +63,7 @@ void CaptureFrames::Add(const std::uint8_t* bytes, std::size_t bytes_used, long 
                         std::deque<VideoFrame>* out) {
   AVFrame* picture = nullptr;
   if (!layout_.mjpeg) {
-    av_frame_unref(view_.get());
-    view_->width = layout_.width;
-    view_->height = layout_.height;
-    view_->format = AV_PIX_FMT_YUYV422;
-    view_->data[0] = const_cast<std::uint8_t*>(bytes);
-    view_->linesize[0] = layout_.bytes_per_line;
-    if (layout_.sequential) view_->data[0] = Weave(bytes);
-    picture = view_.get();
+    picture = View(layout_.sequential ? Weave(bytes) : const_cast<std::uint8_t*>(bytes));
   } else {
     packet_->data = const_cast<std::uint8_t*>(bytes);
     packet_->size = static_cast<int>(bytes_used);
@@ -82,16 +79,22 @@ void CaptureFrames::Add(const std::uint8_t* bytes, std::size_t bytes_used, long 
     }
     picture = decoded_.get();
   }
-  if (deinterlacer_ != nullptr) {
-    SendToDeinterlacer(picture, index, time_ms, out);
-  } else {
-    Deliver(picture, index, time_ms, out);
-  }
+  Send(picture, layout_.bottom_field_first, index, time_ms, out);
   if (picture == view_.get()) {
     view_->data[0] = nullptr;  // borrowed: the driver's buffer goes back to it
   } else {
     av_frame_unref(picture);
   }
+}
+
+AVFrame* CaptureFrames::View(std::uint8_t* yuyv) {
+  av_frame_unref(view_.get());
+  view_->width = layout_.width;
+  view_->height = layout_.height;
+  view_->format = AV_PIX_FMT_YUYV422;
+  view_->data[0] = yuyv;
+  view_->linesize[0] = layout_.bytes_per_line;
+  return view_.get();
 }
 
 // Even rows are the top field's, odd ones the bottom's; in the buffer the field sent first
@@ -110,10 +113,48 @@ std::uint8_t* CaptureFrames::Weave(const std::uint8_t* bytes) {
   return rewoven_.data();
 }
 
-void CaptureFrames::SendToDeinterlacer(AVFrame* picture, long index, double time_ms,
+void CaptureFrames::CopyField(const std::uint8_t* bytes, bool bottom) {
+  const size_t stride = static_cast<size_t>(layout_.bytes_per_line);
+  rewoven_.resize(stride * static_cast<size_t>(layout_.height));
+  for (int y = bottom ? 1 : 0, row = 0; y < layout_.height; y += 2, ++row) {
+    std::copy_n(bytes + static_cast<size_t>(row) * stride, stride, rewoven_.data() + static_cast<size_t>(y) * stride);
+  }
+}
+
+void CaptureFrames::AddField(const std::uint8_t* bytes, bool bottom, long index, double time_ms,
+                             std::deque<VideoFrame>* out) {
+  if (pending_ && (pending_->bottom == bottom || pending_->index != index)) {
+    if (!told_unpaired_) {
+      report_->AddMessage("'" + name_ + "': field " + std::to_string(pending_->index) +
+                          " came without the other field of its frame (dropped): left out");
+      told_unpaired_ = true;
+    }
+    pending_.reset();
+  }
+  CopyField(bytes, bottom);
+  if (!pending_) {
+    pending_ = PendingField{bottom, index, time_ms};
+    return;
+  }
+  const PendingField first = *pending_;
+  pending_.reset();
+  Send(View(rewoven_.data()), first.bottom, first.index, first.time_ms, out);
+  view_->data[0] = nullptr;
+}
+
+void CaptureFrames::Send(AVFrame* picture, bool bottom_first, long index, double time_ms,
+                         std::deque<VideoFrame>* out) {
+  if (deinterlacer_ != nullptr) {
+    SendToDeinterlacer(picture, bottom_first, index, time_ms, out);
+  } else {
+    Deliver(picture, index, time_ms, out);
+  }
+}
+
+void CaptureFrames::SendToDeinterlacer(AVFrame* picture, bool bottom_first, long index, double time_ms,
                                        std::deque<VideoFrame>* out) {
   picture->interlaced_frame = 1;
-  picture->top_field_first = layout_.bottom_field_first ? 0 : 1;
+  picture->top_field_first = bottom_first ? 0 : 1;
   picture->pts = std::llround(time_ms * 1000.0);
   deinterlacer_->Send(picture, kMicroseconds, index, time_ms);  // copies a borrowed view
   // A second field half way to the next buffer, or half a nominal frame on where the next

@@ -4,11 +4,12 @@
 //
 // The source asks the driver for progressive frames (V4L2_FIELD_NONE), but a driver may
 // answer with woven ones (V4L2_FIELD_INTERLACED*: analogue capture cards, whose PAL and
-// NTSC signals are interlaced), or with both fields one after the other in the buffer
-// (V4L2_FIELD_SEQ_TB/BT, the older first; YUYV only), which are woven first. Those are
-// deinterlaced by bwdif as the video reader
-// deinterlaces interlaced files (see Deinterlace): one frame per buffer, one per field at
-// twice the rate (a buffer's second field half a frame after its first), or as they come.
+// NTSC signals are interlaced), with both fields one after the other in a buffer
+// (V4L2_FIELD_SEQ_TB/BT, the older first), or with each field in a buffer of its own
+// (V4L2_FIELD_ALTERNATE: AddField), the last two YUYV only and woven first. Those are
+// deinterlaced by bwdif as the video reader deinterlaces interlaced files (see
+// Deinterlace): one frame per frame, one per field at twice the rate (a frame's second
+// field half a frame after its first), or as they come.
 // bwdif looks one frame ahead, so a deinterlaced buffer comes out when the next one goes in:
 // one frame (40 ms at 25 frames/s) of delay for a live source.
 //
@@ -16,11 +17,13 @@
 //                        Deinterlace::kFrames, 25.0, &report);
 //   std::deque<VideoFrame> ready;
 //   frames.Add(buffer_bytes, bytes_used, sequence, time_ms, &ready);   // per buffer
+//   frames.AddField(buffer_bytes, bottom, sequence, time_ms, &ready);  // alternate
 
 #include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,7 +42,8 @@ struct CaptureLayout {
   int bytes_per_line = 0;  // YUYV rows
   bool woven = false;      // both fields of an interlaced frame, line by line
   bool sequential = false;  // both fields, the first in time all above the other (YUYV)
-  bool bottom_field_first = false;
+  bool alternate = false;   // one field a buffer, of the frame's height (YUYV: AddField)
+  bool bottom_field_first = false;  // woven and sequential buffers
 };
 
 class CaptureFrames {
@@ -57,12 +61,22 @@ class CaptureFrames {
   // while bwdif holds it back.
   void Add(const std::uint8_t* bytes, std::size_t bytes_used, long index, double time_ms,
            std::deque<VideoFrame>* out);
-  // One frame per field (Deinterlace::kFields of woven buffers): twice the buffer rate.
+  // With CaptureLayout::alternate, one field (the bottom one or the top), woven with the
+  // next one into a frame when that is of the other parity and has the same `index` (V4L2
+  // numbers both fields of a frame alike); `time_ms` the field's own time. A field whose
+  // partner did not come (fields drop one at a time) is left out, and said so once.
+  void AddField(const std::uint8_t* bytes, bool bottom, long index, double time_ms,
+                std::deque<VideoFrame>* out);
+  // One frame per field (Deinterlace::kFields of interlaced buffers): twice the frame rate.
   bool gives_fields() const { return deinterlacer_ != nullptr && deinterlace_ == Deinterlace::kFields; }
 
  private:
+  AVFrame* View(std::uint8_t* yuyv);  // view_, borrowing YUYV rows (bytes_per_line apart)
   std::uint8_t* Weave(const std::uint8_t* bytes);  // a sequential buffer into rewoven_
-  void SendToDeinterlacer(AVFrame* picture, long index, double time_ms, std::deque<VideoFrame>* out);
+  void CopyField(const std::uint8_t* bytes, bool bottom);  // a field's rows into rewoven_
+  void Send(AVFrame* picture, bool bottom_first, long index, double time_ms, std::deque<VideoFrame>* out);
+  void SendToDeinterlacer(AVFrame* picture, bool bottom_first, long index, double time_ms,
+                          std::deque<VideoFrame>* out);
   void Deliver(const AVFrame* picture, long index, double time_ms, std::deque<VideoFrame>* out);
 
   std::string name_;
@@ -75,7 +89,14 @@ class CaptureFrames {
   FramePtr decoded_;
   PacketPtr packet_;
   FramePtr view_;  // YUYV: a borrowed view of the buffer (or of rewoven_)
-  std::vector<std::uint8_t> rewoven_;  // a sequential buffer's fields, woven
+  std::vector<std::uint8_t> rewoven_;  // a sequential buffer's fields, or two alternate ones, woven
+  struct PendingField {  // an alternate field waiting for the other
+    bool bottom;
+    long index;
+    double time_ms;
+  };
+  std::optional<PendingField> pending_;
+  bool told_unpaired_ = false;
   std::unique_ptr<Deinterlacer> deinterlacer_;  // woven buffers, unless Deinterlace::kOff
   FramePtr deinterlaced_;
   FrameConverter converter_;

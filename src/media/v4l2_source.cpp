@@ -71,7 +71,8 @@ class V4l2Source final : public FrameSource {
 
  private:
   // Waits for the newest buffer and converts it into ready_ (nothing when it had to be
-  // skipped, or while the deinterlacer holds it).
+  // skipped, or while the deinterlacer holds it). Fields in buffers of their own are each
+  // converted: a frame needs both.
   void NextBuffer() {
     v4l2_buffer newest{};
     bool have = false;
@@ -93,6 +94,12 @@ class V4l2Source final : public FrameSource {
           if (errno == EAGAIN) break;
           Fail("cannot dequeue a frame");
         }
+        if (alternate_) {
+          Convert(buffer);
+          Requeue(&buffer);
+          have = true;
+          continue;
+        }
         if (have) {
           ++report_.frames_dropped;
           Requeue(&newest);
@@ -101,19 +108,27 @@ class V4l2Source final : public FrameSource {
         have = true;
       }
     }
-    CountSequenceGap(newest.sequence);
-    const double time_ms = static_cast<double>(newest.timestamp.tv_sec) * 1000.0 +
-                           static_cast<double>(newest.timestamp.tv_usec) / 1000.0;
-    if (first_time_ms_ < 0) first_time_ms_ = time_ms;
-    if ((newest.flags & V4L2_BUF_FLAG_ERROR) != 0) {
-      ++report_.frames_damaged;
-      report_.AddMessage("'" + name_ + "': frame " + std::to_string(newest.sequence) +
-                         " flagged as damaged by the driver: skipped");
-    } else {
-      frames_->Add(static_cast<const uint8_t*>(buffers_[newest.index].start), newest.bytesused,
-                   static_cast<long>(newest.sequence - first_sequence_), time_ms - first_time_ms_, &ready_);
-    }
+    if (alternate_) return;
+    Convert(newest);
     Requeue(&newest);
+  }
+
+  void Convert(const v4l2_buffer& buffer) {
+    CountSequenceGap(buffer.sequence);
+    const double time_ms = static_cast<double>(buffer.timestamp.tv_sec) * 1000.0 +
+                           static_cast<double>(buffer.timestamp.tv_usec) / 1000.0;
+    if (first_time_ms_ < 0) first_time_ms_ = time_ms;
+    const auto* bytes = static_cast<const uint8_t*>(buffers_[buffer.index].start);
+    const long index = static_cast<long>(buffer.sequence - first_sequence_);
+    if ((buffer.flags & V4L2_BUF_FLAG_ERROR) != 0) {
+      ++report_.frames_damaged;
+      report_.AddMessage("'" + name_ + "': frame " + std::to_string(buffer.sequence) +
+                         " flagged as damaged by the driver: skipped");
+    } else if (alternate_) {
+      frames_->AddField(bytes, buffer.field == V4L2_FIELD_BOTTOM, index, time_ms - first_time_ms_, &ready_);
+    } else {
+      frames_->Add(bytes, buffer.bytesused, index, time_ms - first_time_ms_, &ready_);
+    }
   }
 
   [[noreturn]] void Fail(const std::string& what) const {
@@ -161,14 +176,15 @@ class V4l2Source final : public FrameSource {
       fps_ = static_cast<double>(parameters.parm.capture.timeperframe.denominator) /
              parameters.parm.capture.timeperframe.numerator;
     }
+    alternate_ = layout.alternate;
     frames_ = std::make_unique<CaptureFrames>(name_, layout, format_, options.deinterlace, fps_, &report_);
   }
 
   // What the driver answered for the progressive frames asked of it. Woven fields
   // (analogue capture cards) are deinterlaced; V4L2_FIELD_INTERLACED leaves their order to
   // the video standard: M/NTSC (525 lines) sends the bottom field first, the others the top.
-  // Fields one above the other (YUYV) are woven, then deinterlaced; fields in buffers of
-  // their own (and MJPEG ones one above the other) are read as they come.
+  // Fields one above the other or in buffers of their own (YUYV) are woven, then
+  // deinterlaced; MJPEG ones are read as they come.
   void ReadFieldOrder(uint32_t field, CaptureLayout* layout) {
     switch (field) {
       case V4L2_FIELD_SEQ_TB:
@@ -176,6 +192,10 @@ class V4l2Source final : public FrameSource {
         if (layout->mjpeg) break;
         layout->sequential = true;
         layout->bottom_field_first = field == V4L2_FIELD_SEQ_BT;
+        return;
+      case V4L2_FIELD_ALTERNATE:
+        if (layout->mjpeg) break;
+        layout->alternate = true;
         return;
       case V4L2_FIELD_ANY:
       case V4L2_FIELD_NONE:
@@ -268,6 +288,7 @@ class V4l2Source final : public FrameSource {
   bool streaming_ = false;
   std::vector<Mapping> buffers_;
   std::unique_ptr<CaptureFrames> frames_;
+  bool alternate_ = false;  // each field in a buffer of its own (CaptureLayout::alternate)
   std::deque<VideoFrame> ready_;  // converted, not yet handed out
   bool have_sequence_ = false;
   uint32_t first_sequence_ = 0;

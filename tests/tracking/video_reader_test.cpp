@@ -453,8 +453,10 @@ TEST(VideoReader, InterlacedFramesBwdifCannotTakeAreReadAsTheyAre) {
 // source asks for progressive frames: what the source makes of each buffer (CaptureFrames)
 // deinterlaces them as `ffmpeg -vf bwdif` does the same bytes, in either field order, one
 // frame per buffer or one per field; off, they are read as they are. Buffers with the two
-// fields one after the other (V4L2_FIELD_SEQ_TB/BT: the older field's rows first) give the
-// same frames. Buffers are YUYV with padded rows, as drivers give them. ffmpeg is given the same 4:2:2 planes bwdif takes here
+// fields one after the other (V4L2_FIELD_SEQ_TB/BT: the older field's rows first), and
+// fields in buffers of their own (V4L2_FIELD_ALTERNATE: both fields of a frame numbered
+// alike; here after a lone field, which is left out and said so), give the same frames.
+// Buffers are YUYV with padded rows, as drivers give them. ffmpeg is given the same 4:2:2 planes bwdif takes here
 // (format=yuv422p: bwdif takes no packed YUYV; for a gray output ffmpeg would convert to gray
 // before bwdif, which then rounds some interpolated edge pixels 1 level apart).
 TEST(CaptureFrames, WovenBuffersAreDeinterlacedAsFfmpegDeinterlacesThem) {
@@ -467,11 +469,12 @@ TEST(CaptureFrames, WovenBuffersAreDeinterlacedAsFfmpegDeinterlacesThem) {
     return y >= 16 && y < 32 && x >= 10 + 3 * moment && x < 30 + 3 * moment ? 200 : 60;
   };
   for (const bool bottom_first : {false, true}) {
-    std::vector<std::vector<uint8_t>> buffers, sequential_buffers;
+    std::vector<std::vector<uint8_t>> buffers, sequential_buffers, first_fields, second_fields;
     std::string packed;  // the same pictures without the row padding, for ffmpeg
     for (int b = 0; b < kBuffers; ++b) {
       std::vector<uint8_t> bytes(static_cast<size_t>(kStride) * kHeight, 0);
       std::vector<uint8_t> sequential(bytes.size(), 0);
+      std::vector<uint8_t> first(bytes.size() / 2, 0), second(bytes.size() / 2, 0);
       for (int y = 0; y < kHeight; ++y) {
         const bool first_field = (y % 2 == 0) != bottom_first;
         const int moment = 2 * b + (first_field ? 0 : 1);
@@ -482,9 +485,13 @@ TEST(CaptureFrames, WovenBuffersAreDeinterlacedAsFfmpegDeinterlacesThem) {
         packed.append(reinterpret_cast<const char*>(&bytes[static_cast<size_t>(y) * kStride]), 2 * kWidth);
         const int row = (first_field ? 0 : kHeight / 2) + y / 2;  // the first field's rows first
         std::copy_n(&bytes[static_cast<size_t>(y) * kStride], kStride, &sequential[static_cast<size_t>(row) * kStride]);
+        std::copy_n(&bytes[static_cast<size_t>(y) * kStride], kStride,
+                    &(first_field ? first : second)[static_cast<size_t>(y / 2) * kStride]);
       }
       buffers.push_back(std::move(bytes));
       sequential_buffers.push_back(std::move(sequential));
+      first_fields.push_back(std::move(first));
+      second_fields.push_back(std::move(second));
     }
     const fs::path woven = dir.path() / "woven.yuv";
     std::ofstream(woven, std::ios::binary) << packed;
@@ -508,21 +515,31 @@ TEST(CaptureFrames, WovenBuffersAreDeinterlacedAsFfmpegDeinterlacesThem) {
       const std::vector<uint8_t> expected((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       ASSERT_EQ(expected.size(), mode.frames * kWidth * kHeight);
 
-      for (const bool sequential : {false, true}) {
-      SCOPED_TRACE(sequential ? "fields one after the other" : "fields woven");
+      for (const char* given : {"woven", "one after the other", "apart"}) {
+      SCOPED_TRACE(std::string("fields ") + given);
+      const bool sequential = given[0] == 'o', alternate = given[0] == 'a';
       CaptureLayout layout;
       layout.width = kWidth;
       layout.height = kHeight;
       layout.bytes_per_line = kStride;
-      layout.woven = !sequential;
+      layout.woven = !sequential && !alternate;
       layout.sequential = sequential;
-      layout.bottom_field_first = bottom_first;
+      layout.alternate = alternate;
+      layout.bottom_field_first = bottom_first && !alternate;
       FrameSourceReport report;
       CaptureFrames frames("v4l2:test", layout, PixelFormat::kGray8, mode.deinterlace, 25.0, &report);
       std::deque<VideoFrame> out;
-      const std::vector<std::vector<uint8_t>>& given = sequential ? sequential_buffers : buffers;
+      // Alternate: a frame's second field alone first, as when its first was dropped.
+      if (alternate) frames.AddField(second_fields[0].data(), !bottom_first, -1, -20.0, &out);
       for (int b = 0; b < kBuffers; ++b) {
-        frames.Add(given[static_cast<size_t>(b)].data(), given[static_cast<size_t>(b)].size(), b, 40.0 * b, &out);
+        const size_t k = static_cast<size_t>(b);
+        if (alternate) {
+          frames.AddField(first_fields[k].data(), bottom_first, b, 40.0 * b, &out);
+          frames.AddField(second_fields[k].data(), !bottom_first, b, 40.0 * b + 20.0, &out);
+        } else {
+          const std::vector<uint8_t>& bytes = sequential ? sequential_buffers[k] : buffers[k];
+          frames.Add(bytes.data(), bytes.size(), b, 40.0 * b, &out);
+        }
         // bwdif gives a buffer out when the next one has gone in (each field of it, too).
         if (mode.deinterlace != Deinterlace::kOff) {
           EXPECT_LE(out.size(), static_cast<size_t>(b) * (mode.frames / kBuffers));
@@ -544,10 +561,15 @@ TEST(CaptureFrames, WovenBuffersAreDeinterlacedAsFfmpegDeinterlacesThem) {
       }
       // Measured: 0, byte for byte what ffmpeg gives, in every mode and field order.
       EXPECT_EQ(difference, 0.0);
-      ASSERT_EQ(report.messages.size(), 1u);
+      ASSERT_EQ(report.messages.size(), alternate ? 2u : 1u);
       EXPECT_NE(report.messages[0].find(mode.said), std::string::npos) << report.messages[0];
-      EXPECT_NE(report.messages[0].find(bottom_first ? "bottom field first" : "top field first"), std::string::npos)
-          << report.messages[0];
+      if (alternate) {
+        EXPECT_NE(report.messages[1].find("field -1 came without the other field of its frame"), std::string::npos)
+            << report.messages[1];
+      } else {
+        EXPECT_NE(report.messages[0].find(bottom_first ? "bottom field first" : "top field first"), std::string::npos)
+            << report.messages[0];
+      }
       }
     }
   }
