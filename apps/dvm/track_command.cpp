@@ -105,6 +105,14 @@ int main(int argc, char** argv) {
           }
           std::cerr << "\n";
         }
+        if (result.implausible_starts > 0) {
+          std::cerr << options.input << ": the track started "
+                    << (result.implausible_starts == 1 ? std::string("once")
+                                                       : std::to_string(result.implausible_starts) + " times")
+                    << " from a fit shaped as no mouth is (lips thinner than 0.15 of its width or "
+                    << "thicker than 0.8), none better being found: on pale lips it may follow the "
+                    << "dark line between them, not the lips; check the overlay (--overlay)\n";
+        }
         if (result.frames > 0 && result.lost_frames >= result.frames && !options.use_roi) {
           std::cerr << options.input << ": no mouth found on any frame. It is searched below a "
                     << "frontal face, which needs the eyes and chin in view; for a close-up of the "

@@ -141,6 +141,7 @@ bool LipTracker::Start(const cv::Mat& bgr) {
     if (std::optional<MouthStart> grown = MouthFinder::FindMouth(bgr, region, /*grow=*/true)) try_start(*grown);
   }
   if (best.confidence < options_.start_confidence) return false;
+  start_plausible_ = best_sure;
   colours_ = best_colours;
   last_ = best.next;
   reference_half_width_px_ = best.lips.half_width_px;
@@ -166,6 +167,7 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
     poor_fits_ = 0;
     MouthObservation seen = last_observation_;
     seen.searched = true;
+    seen.implausible_start = tracking_ && !start_plausible_;
     if (!tracking_) {
       seen.ok = false;
       seen.confidence = 0.0;

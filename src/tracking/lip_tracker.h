@@ -49,6 +49,10 @@ struct MouthObservation {
   MouthMeasures measures;
   double confidence = 0.0;  // 0..1
   bool searched = false;    // this frame ran the search for the mouth (face cascade, start)
+  // The search started tracking from a fit shaped as no mouth is (lips thinner than 0.15 of
+  // the width or thicker than 0.8), for want of a plausible one: on pale lips, the fit
+  // may hold the dark line between them for the lips.
+  bool implausible_start = false;
 };
 
 class LipTracker {
@@ -61,7 +65,7 @@ class LipTracker {
   const LipColourModel& colours() const { return colours_; }
 
  private:
-  bool Start(const cv::Mat& bgr);
+  bool Start(const cv::Mat& bgr);  // sets start_plausible_
 
   TrackerOptions options_;
   MouthFinder finder_;
@@ -77,6 +81,7 @@ class LipTracker {
   int poor_fits_ = 0;
   int frames_since_search_ = 0;
   bool searched_ = false;
+  bool start_plausible_ = true;
   MouthObservation last_observation_;
 };
 

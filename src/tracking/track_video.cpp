@@ -203,6 +203,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   while (source->Next(&frame)) {
     if (result.frames == 0 && options.use_roi) CheckRoiInFrame(options.roi, frame, source->name());
     const MouthObservation seen = track(tracker, frame);
+    if (seen.implausible_start) ++result.implausible_starts;
     if (seen.ok && !held.empty()) {
       // Backwards from here, on a copy of the tracker as this frame left it, until its
       // first poor fit (the forward tracker counts several before it calls the mouth

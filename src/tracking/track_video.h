@@ -59,6 +59,7 @@ struct TrackVideoResult {
   long frames = 0;
   long lost_frames = 0;
   long backward_frames = 0;  // of the tracked ones, found by tracking backwards
+  long implausible_starts = 0;  // starts shaped as no mouth (MouthObservation::implausible_start)
   bool live = false;         // frames came in real time (a camera, or --live)
   media::FrameSourceReport source;  // damaged and dropped frames, messages
   double seconds = 0.0;             // wall time of the whole run

@@ -269,6 +269,7 @@ TEST(TrackVideo, NeverLosesTheMouthOnGrid) {
     SCOPED_TRACE(entry.path().filename().string());
     EXPECT_EQ(result.frames, 75);
     EXPECT_EQ(result.lost_frames, 0);
+    EXPECT_EQ(result.implausible_starts, 0);
     double widest = 0.0, narrowest = 1e9, most_open = 0.0, least_open = 1e9;
     for (const io::TrackFrame& f : result.track.frames) {
       widest = std::max(widest, f.values[0]);
@@ -524,6 +525,29 @@ TEST(LipTracker, AStartTurnedOnItsSideIsNotTaken) {
   EXPECT_NEAR(seen.lips.angle_rad, 0.14, 0.2);
   EXPECT_NEAR(seen.lips.centre_x_px, 81.3, 3.0);
   EXPECT_NEAR(seen.lips.centre_y_px, 114.4, 3.0);
+}
+
+// On pcavs_741400104's first frame every start candidate fits the dark gap between the
+// pale lips as the lips (0.03–0.10 of the width thick; the landmark net's 0.29), and the
+// most confident of them is taken for want of a better one: the observation says so, so
+// that `dvm track` can tell the user to check the overlay. (No GRID clip starts so:
+// TrackVideo.NeverLosesTheMouthOnGrid.)
+TEST(LipTracker, SaysWhenItStartedFromAFitShapedAsNoMouth) {
+  const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "faces" / "pcavs_741400104.mp4";
+  if (!fs::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
+  auto source = media::OpenFrameSource(clip.string(), {});
+  media::VideoFrame frame;
+  ASSERT_TRUE(source->Next(&frame));
+  LipTracker tracker{TrackerOptions{}};
+  const MouthObservation seen = tracker.Track(cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()));
+  ASSERT_TRUE(seen.searched);
+  ASSERT_TRUE(seen.ok);
+  EXPECT_TRUE(seen.implausible_start);
+  const double closed = seen.lips.outer_upper_px + seen.lips.outer_lower_px - seen.lips.opening_px();
+  EXPECT_LT(closed, 0.15 * 2.0 * seen.lips.half_width_px);
+  ASSERT_TRUE(source->Next(&frame));
+  const MouthObservation next = tracker.Track(cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()));
+  EXPECT_FALSE(next.implausible_start);  // only the frame that started it
 }
 
 }  // namespace
