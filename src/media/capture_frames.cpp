@@ -31,6 +31,9 @@ CaptureFrames::CaptureFrames(std::string name, const CaptureLayout& layout, Pixe
       view_(av_frame_alloc()),
       deinterlaced_(av_frame_alloc()) {
   if (!view_ || !deinterlaced_) throw std::runtime_error("out of memory opening '" + name_ + "'");
+  if ((layout_.sequential || layout_.alternate) && layout_.mjpeg) {
+    throw std::invalid_argument("'" + name_ + "': fields apart are read from YUYV buffers only");
+  }
   if (layout_.mjpeg) {
     const AVCodec* codec = avcodec_find_decoder(AV_CODEC_ID_MJPEG);
     if (codec == nullptr) throw std::runtime_error("no MJPEG decoder in libavcodec");
@@ -41,18 +44,13 @@ CaptureFrames::CaptureFrames(std::string name, const CaptureLayout& layout, Pixe
     decoder_->thread_count = 1;
     ThrowIfAvError(avcodec_open2(decoder_.get(), codec, nullptr), "cannot open the MJPEG decoder");
   }
-  if ((layout_.sequential || layout_.alternate) && layout_.mjpeg) {
-    throw std::invalid_argument("'" + name_ + "': fields apart are read from YUYV buffers only");
-  }
-  if (layout_.alternate) {
-    report_->AddMessage("'" + name_ + "': the camera gives each field of its interlaced frames in a buffer "
-                        "of its own (paired and woven): " + DeinterlaceNote(deinterlace_));
-    deinterlacer_ = Deinterlacer::For(deinterlace_);
-  } else if (layout_.woven || layout_.sequential) {
-    report_->AddMessage("'" + name_ + "': the camera gives interlaced frames (" +
-                        (layout_.sequential ? "their fields one after the other, woven; " : "") +
-                        (layout_.bottom_field_first ? "bottom field first" : "top field first") +
-                        "): " + DeinterlaceNote(deinterlace_));
+  if (layout_.woven || layout_.sequential || layout_.alternate) {
+    const std::string given =
+        layout_.alternate ? std::string("each field of its interlaced frames in a buffer of its own (paired and woven)")
+                          : std::string("interlaced frames (") +
+                                (layout_.sequential ? "their fields one after the other, woven; " : "") +
+                                (layout_.bottom_field_first ? "bottom field first" : "top field first") + ")";
+    report_->AddMessage("'" + name_ + "': the camera gives " + given + ": " + DeinterlaceNote(deinterlace_));
     deinterlacer_ = Deinterlacer::For(deinterlace_);
   }
 }
@@ -97,22 +95,18 @@ AVFrame* CaptureFrames::View(std::uint8_t* yuyv) {
   return view_.get();
 }
 
-// Even rows are the top field's, odd ones the bottom's; in the buffer the field sent first
-// lies above the other (the top field has the middle row of an odd height).
+// In the buffer the field sent first lies above the other (the top field has the middle
+// row of an odd height).
 std::uint8_t* CaptureFrames::Weave(const std::uint8_t* bytes) {
   const size_t stride = static_cast<size_t>(layout_.bytes_per_line);
-  const int height = layout_.height;
-  rewoven_.resize(stride * static_cast<size_t>(height));
-  const int top_rows = (height + 1) / 2, bottom_rows = height / 2;
-  const int top_from = layout_.bottom_field_first ? bottom_rows : 0;
-  const int bottom_from = layout_.bottom_field_first ? 0 : top_rows;
-  for (int y = 0; y < height; ++y) {
-    const int from = (y % 2 == 0 ? top_from : bottom_from) + y / 2;
-    std::copy_n(bytes + static_cast<size_t>(from) * stride, stride, rewoven_.data() + static_cast<size_t>(y) * stride);
-  }
+  const int top_rows = (layout_.height + 1) / 2, bottom_rows = layout_.height / 2;
+  const bool bottom_first = layout_.bottom_field_first;
+  CopyField(bytes + static_cast<size_t>(bottom_first ? bottom_rows : 0) * stride, false);
+  CopyField(bytes + static_cast<size_t>(bottom_first ? 0 : top_rows) * stride, true);
   return rewoven_.data();
 }
 
+// Even rows are the top field's, odd ones the bottom's.
 void CaptureFrames::CopyField(const std::uint8_t* bytes, bool bottom) {
   const size_t stride = static_cast<size_t>(layout_.bytes_per_line);
   rewoven_.resize(stride * static_cast<size_t>(layout_.height));
