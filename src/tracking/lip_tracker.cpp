@@ -89,7 +89,7 @@ LipTracker::LipTracker(TrackerOptions options)
   if (!options_.IsValid(&why)) throw std::invalid_argument("tracker options: " + why);
 }
 
-bool LipTracker::Start(const cv::Mat& bgr) {
+bool LipTracker::Start(const cv::Mat& bgr, bool* plausible) {
   std::vector<MouthStart> candidates;
   std::optional<cv::Rect> face;
   cv::Rect region;
@@ -141,7 +141,7 @@ bool LipTracker::Start(const cv::Mat& bgr) {
     if (std::optional<MouthStart> grown = MouthFinder::FindMouth(bgr, region, /*grow=*/true)) try_start(*grown);
   }
   if (best.confidence < options_.start_confidence) return false;
-  start_plausible_ = best_sure;
+  *plausible = best_sure;
   colours_ = best_colours;
   last_ = best.next;
   reference_half_width_px_ = best.lips.half_width_px;
@@ -163,11 +163,12 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
     }
     searched_ = true;
     frames_since_search_ = 0;
-    tracking_ = Start(bgr);
+    bool plausible = true;
+    tracking_ = Start(bgr, &plausible);
     poor_fits_ = 0;
     MouthObservation seen = last_observation_;
     seen.searched = true;
-    seen.implausible_start = tracking_ && !start_plausible_;
+    seen.implausible_start = tracking_ && !plausible;
     if (!tracking_) {
       seen.ok = false;
       seen.confidence = 0.0;

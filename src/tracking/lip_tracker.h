@@ -65,7 +65,8 @@ class LipTracker {
   const LipColourModel& colours() const { return colours_; }
 
  private:
-  bool Start(const cv::Mat& bgr);  // sets start_plausible_
+  // Whether tracking could start; *plausible: from a start shaped as a mouth is.
+  bool Start(const cv::Mat& bgr, bool* plausible);
 
   TrackerOptions options_;
   MouthFinder finder_;
@@ -81,7 +82,6 @@ class LipTracker {
   int poor_fits_ = 0;
   int frames_since_search_ = 0;
   bool searched_ = false;
-  bool start_plausible_ = true;
   MouthObservation last_observation_;
 };
 
