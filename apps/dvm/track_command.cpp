@@ -6,6 +6,7 @@
 #include <string>
 
 #include "command_main.h"
+#include "tracking/lip_tracker.h"
 #include "tracking/track_video.h"
 #include "video_options.h"
 
@@ -109,9 +110,10 @@ int main(int argc, char** argv) {
           std::cerr << options.input << ": the track started "
                     << (result.implausible_starts == 1 ? std::string("once")
                                                        : std::to_string(result.implausible_starts) + " times")
-                    << " from a fit shaped as no mouth is (lips thinner than 0.15 of its width or "
-                    << "thicker than 0.8), none better being found: on pale lips it may follow the "
-                    << "dark line between them, not the lips; check the overlay (--overlay)\n";
+                    << " from a fit shaped as no mouth is (lips thinner than " << dvm::tracking::kThinnestStartLips
+                    << " of its width or thicker than " << dvm::tracking::kThickestStartLips
+                    << "), none better being found: on pale lips it may follow the dark line between "
+                    << "them, not the lips; check the overlay (--overlay)\n";
         }
         if (result.frames > 0 && result.lost_frames >= result.frames && !options.use_roi) {
           std::cerr << options.input << ": no mouth found on any frame. It is searched below a "

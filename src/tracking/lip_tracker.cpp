@@ -17,21 +17,18 @@ constexpr int kStartRounds = 3;
 // through less red lip pixels (MouthFinder::FindMouth's `grow`) is tried too, and the
 // more confident start kept.
 constexpr double kSureStartConfidence = 0.5;
-// A start's closed lips (both outer heights less the gap) are between these shares of its
-// width thick. The landmark net's lips on GRID's 11 speakers and the two faces clips are
-// 0.25–0.47 of the width (1st to 99th percentile of every frame), this tracker's fits on
-// GRID 0.16–0.72. A start beyond has fitted something else: on GRID's lwbsza, cut 6 px
-// smaller at two of compare.py's eight offsets, the blob grown for a shadowed upper lip
-// (see kSureStartConfidence) fitted a template 1.26 times as tall as wide, more confident
-// (0.63) than the lips' own start (0.50), and the whole clip was tracked so (0.9–1.4 of
-// the width thick), its opening's r against the landmarks 0.47 and 0.24 (0.78–0.81 on
-// the other crops, and 0.80 and 0.78 on these two now). Such a start is taken only
-// when no candidate is both plausible and confident enough: on the faces clips every
-// candidate may fit the dark gap between pale lips as the lips (0.03–0.10 of the width),
-// and a start there still tracks the gap's opening.
-constexpr double kThinnestStartLips = 0.15;
-constexpr double kThickestStartLips = 0.8;
-
+// A start's closed lips are between kThinnestStartLips and kThickestStartLips of its width
+// thick (see lip_tracker.h). The landmark net's lips on GRID's 11 speakers and the two
+// faces clips are 0.25–0.47 of the width (1st to 99th percentile of every frame), this
+// tracker's fits on GRID 0.16–0.72. A start beyond has fitted something else: on GRID's
+// lwbsza, cut 6 px smaller at two of compare.py's eight offsets, the blob grown for a
+// shadowed upper lip (see kSureStartConfidence) fitted a template 1.26 times as tall as
+// wide, more confident (0.63) than the lips' own start (0.50), and the whole clip was
+// tracked so (0.9–1.4 of the width thick), its opening's r against the landmarks 0.47 and
+// 0.24 (0.78–0.81 on the other crops, and 0.80 and 0.78 on these two now). Such a start is
+// taken only when no candidate is both plausible and confident enough: on the faces clips
+// every candidate may fit the dark gap between pale lips as the lips (0.03–0.10 of the
+// width), and a start there still tracks the gap's opening.
 bool PlausibleStart(const LipTemplate& lips) {
   const double closed = lips.outer_upper_px + lips.outer_lower_px - lips.opening_px();
   const double width = 2.0 * lips.half_width_px;

@@ -20,6 +20,12 @@
 
 namespace dvm::tracking {
 
+// A start's closed lips (both outer heights less the gap) between these shares of its width
+// thick are shaped as a mouth is; one beyond is taken only when no plausible start is
+// confident enough (MouthObservation::implausible_start).
+inline constexpr double kThinnestStartLips = 0.15;
+inline constexpr double kThickestStartLips = 0.8;
+
 struct TrackerOptions {
   std::optional<cv::Rect> roi;  // search the mouth here instead of below a detected face
   std::string cascade_path = DefaultFaceCascadePath();
@@ -49,9 +55,9 @@ struct MouthObservation {
   MouthMeasures measures;
   double confidence = 0.0;  // 0..1
   bool searched = false;    // this frame ran the search for the mouth (face cascade, start)
-  // The search started tracking from a fit shaped as no mouth is (lips thinner than 0.15 of
-  // the width or thicker than 0.8), for want of a plausible one: on pale lips, the fit
-  // may hold the dark line between them for the lips.
+  // The search started tracking from a fit shaped as no mouth is (lips thinner than
+  // kThinnestStartLips of the width or thicker than kThickestStartLips), for want of a
+  // plausible one: on pale lips, the fit may hold the dark line between them for the lips.
   bool implausible_start = false;
 };
 
