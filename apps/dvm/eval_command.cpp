@@ -41,10 +41,7 @@ int main(int argc, char** argv) {
         build.jobs = jobs;
         build.cache_dir = cache_dir;
         build.parameters = model.parameters;
-        const auto built = dvm::pipeline::BuildCorpus(manifest, build);
-        for (const auto& p : built.bad_lines) {
-          std::cerr << "dvm-eval: " << dvm::pipeline::DescribeProblem(manifest.path, p) << "\n";
-        }
+        const auto built = dvm::app::BuildAndReport("eval", manifest, build);
         if (built.corpus.recordings.empty()) {
           throw std::runtime_error(manifest_path + ": no recording could be evaluated");
         }

@@ -83,6 +83,14 @@ pipeline::BuildResult BuildAndReport(const std::string& command, const pipeline:
   for (const pipeline::LineProblem& p : built.bad_lines) {
     std::cerr << "dvm-" << command << ": " << pipeline::DescribeProblem(manifest.path, p) << "\n";
   }
+  // What the used recordings' tracks ask a person to check (cached ones too: they are
+  // as true as when measured).
+  for (const pipeline::EntryOutcome& o : built.outcomes) {
+    if (o.status != pipeline::EntryStatus::kUsed) continue;
+    for (const std::string& note : o.notes) {
+      std::cerr << "dvm-" << command << ": " << manifest.path << ":" << o.line << ": " << note << "\n";
+    }
+  }
   return built;
 }
 

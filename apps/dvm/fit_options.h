@@ -37,8 +37,9 @@ void ApplyMeasureOptions(const std::string& roi_text, const std::string& deinter
 // The exit-status paragraph of --help for train and batch.
 extern const char* const kBadLinesHelp;
 
-// Reads the manifest and builds the corpus (printing progress on a terminal), prints
-// every bad line to stderr as "dvm-NAME: manifest:LINE: MEDIA: reason".
+// Builds the corpus (printing progress on a terminal), then prints to stderr every bad
+// line as "dvm-NAME: manifest:LINE: MEDIA: reason" and every used line's notes (what its
+// track asks a person to check, EntryOutcome::notes) as "dvm-NAME: manifest:LINE: note".
 pipeline::BuildResult BuildAndReport(const std::string& command, const pipeline::Manifest& manifest,
                                      const pipeline::BuildOptions& options);
 

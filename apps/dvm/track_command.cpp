@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
         }
         const dvm::tracking::TrackVideoResult result = dvm::tracking::TrackVideo(options);
         if (terminal) std::cerr << "\n";
-        for (const std::string& message : result.source.messages) std::cerr << message << "\n";
+        for (const std::string& note : dvm::tracking::TrackNotes(options.input, result)) std::cerr << note << "\n";
         if (result.source.frames_damaged > 0 || result.source.frames_dropped > 0 ||
             result.lost_frames > 0 || result.backward_frames > 0 || terminal || result.live) {
           std::cerr << options.input << ": " << result.frames << " frames tracked, "
@@ -105,15 +105,6 @@ int main(int argc, char** argv) {
             std::cerr << work;
           }
           std::cerr << "\n";
-        }
-        if (result.implausible_starts > 0) {
-          std::cerr << options.input << ": the track started "
-                    << (result.implausible_starts == 1 ? std::string("once")
-                                                       : std::to_string(result.implausible_starts) + " times")
-                    << " from a fit shaped as no mouth is (lips thinner than " << dvm::tracking::kThinnestStartLips
-                    << " of its width or thicker than " << dvm::tracking::kThickestStartLips
-                    << "), none better being found: on pale lips it may follow the dark line between "
-                    << "them, not the lips; check the overlay (--overlay)\n";
         }
         if (result.frames > 0 && result.lost_frames >= result.frames && !options.use_roi) {
           std::cerr << options.input << ": no mouth found on any frame. It is searched below a "

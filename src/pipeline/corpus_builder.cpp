@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -35,6 +36,15 @@ std::string CanonicalTranscript(const ManifestEntry& entry) {
 
 std::string FormatOptionNumber(double v) { return io::FormatNumber(v); }
 
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) lines.push_back(line);
+  }
+  return lines;
+}
+
 // The measurements of one entry as text, before they become a Recording.
 struct Texts {
   std::string track_csv;
@@ -42,6 +52,7 @@ struct Texts {
   std::string labels;
   std::string labels_source;
   io::LabelFormat labels_format = io::LabelFormat::kTextGrid;
+  std::vector<std::string> notes;  // Measurement::notes
 };
 
 fit::Recording RecordingFromTexts(const ManifestEntry& entry, const Texts& texts,
@@ -109,6 +120,9 @@ class Cache {
     t.labels_source = (d / "labels.TextGrid").string();
     t.track_csv = io::ReadFile(t.track_source);
     t.labels = io::ReadFile(t.labels_source);
+    // Entries stored before notes were kept have none.
+    const fs::path notes = d / "notes.txt";
+    if (fs::exists(notes)) t.notes = SplitLines(io::ReadFile(notes.string()));
     return t;
   }
   void Store(const std::string& key, const ManifestEntry& entry, const Measurement& m) const {
@@ -118,6 +132,9 @@ class Cache {
     fs::remove(d / "failure.txt", ec);
     io::WriteFileAtomically((d / "track.csv").string(), m.track_csv);
     io::WriteFileAtomically((d / "labels.TextGrid").string(), m.labels_textgrid);
+    std::string notes;
+    for (const std::string& note : m.notes) notes += note + "\n";
+    io::WriteFileAtomically((d / "notes.txt").string(), notes);
     // Last: its presence says the entry is complete.
     io::WriteFileAtomically((d / "entry.json").string(),
                             "{\"media\": " + io::JsonString(entry.media) +
@@ -142,6 +159,7 @@ Texts TextsOf(const Measurement& m, const std::string& name) {
   t.track_source = name + " (track)";
   t.labels = m.labels_textgrid;
   t.labels_source = name + " (labels)";
+  t.notes = m.notes;
   return t;
 }
 
@@ -210,6 +228,7 @@ void ProcessEntry(const ManifestEntry& entry, const BuildOptions& options, const
   }
   out->frames = frames;
   out->lost_frames = lost;
+  out->notes = texts.notes;
   out->status = EntryStatus::kUsed;
 }
 
@@ -259,6 +278,11 @@ Measurement MeasureVideo(const ManifestEntry& entry, const MeasureOptions& optio
   m.labels_textgrid = io::FormatTextGrid(segmentation.timeline);
   m.frames = tracked.frames;
   m.lost_frames = tracked.lost_frames;
+  m.notes = tracking::TrackNotes(path, tracked);
+  if (tracked.lost_frames > 0) {
+    m.notes.push_back("'" + path + "': the mouth was lost on " + std::to_string(tracked.lost_frames) + " of " +
+                      std::to_string(tracked.frames) + " frames; the model learns from the others");
+  }
   return m;
 }
 

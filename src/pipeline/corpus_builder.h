@@ -23,7 +23,7 @@
 //
 // Cache. With cache_dir, each video's measurements are stored under the SHA-256 of the
 // video's bytes, the transcript and the measuring version (CacheKey):
-//   DIR/recordings/ab/abcdef…/track.csv, labels.TextGrid, entry.json   (success)
+//   DIR/recordings/ab/abcdef…/track.csv, labels.TextGrid, notes.txt, entry.json   (success)
 //   DIR/recordings/ab/abcdef…/failure.txt      (a video whose content failed: no face …)
 // every file written atomically and entry.json last, so a run killed at any moment
 // leaves only complete entries and a rerun measures only what is missing, new or changed.
@@ -72,6 +72,9 @@ struct Measurement {
   std::string labels_textgrid;  // io::FormatTextGrid
   long frames = 0;
   long lost_frames = 0;
+  // What a person should check, one line each naming the video: tracking::TrackNotes and
+  // frames lost. Kept in the cache with the measurements, reported again when reused.
+  std::vector<std::string> notes;
 };
 
 // Segments the audio with the entry's transcript and tracks the video. Throws (naming the
@@ -109,6 +112,7 @@ struct EntryOutcome {
   std::string content_key;   // CacheKey, or the hash of a ready pair's files
   long frames = 0;
   long lost_frames = 0;
+  std::vector<std::string> notes;  // kUsed video lines: Measurement::notes (fresh or cached)
   double seconds = 0.0;      // wall time spent on this entry
 };
 

@@ -82,7 +82,9 @@ std::string FormatEvaluationJson(const fit::EvaluationReport& report, const Buil
     out += std::string(i ? "," : "") + "\n    {\"name\": " + io::JsonString(r.name) +
            ", \"line\": " + std::to_string(o.line) + ", \"media\": " + io::JsonString(o.media) +
            ", \"frames\": " + std::to_string(r.parameters.empty() ? 0L : r.parameters[0].frames) +
-           ", \"rmse_mw\": " + io::JsonNumber(r.all.rmse_mw) + ",\n     \"parameters\": {";
+           ", \"rmse_mw\": " + io::JsonNumber(r.all.rmse_mw) + ",\n     \"notes\": [";
+    for (size_t k = 0; k < o.notes.size(); ++k) out += (k ? ", " : "") + io::JsonString(o.notes[k]);
+    out += "],\n     \"parameters\": {";
     for (size_t p = 0; p < r.parameters.size(); ++p) {
       out += (p ? ", " : "") + io::JsonString(report.parameters[p]) + ": " + ScoreJson(r.parameters[p]);
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -135,6 +136,22 @@ io::Track EmptyTrack() {
   track.parameters = {"width", "opening", "upper", "lower"};
   track.extra_columns = {"centre_x_px", "centre_y_px", "angle_rad"};
   return track;
+}
+
+std::vector<std::string> TrackNotes(const std::string& input, const TrackVideoResult& result) {
+  std::vector<std::string> notes = result.source.messages;
+  if (result.implausible_starts > 0) {
+    char bounds[96];
+    std::snprintf(bounds, sizeof bounds, "lips thinner than %g of its width or thicker than %g",
+                  kThinnestStartLips, kThickestStartLips);
+    notes.push_back("'" + input + "': the track started " +
+                    (result.implausible_starts == 1 ? std::string("once")
+                                                    : std::to_string(result.implausible_starts) + " times") +
+                    " from a fit shaped as no mouth is (" + bounds +
+                    "), none better being found: on pale lips it may follow the dark line between them, "
+                    "not the lips; check the overlay (dvm track --overlay)");
+  }
+  return notes;
 }
 
 bool TrackVideoOptions::IsValid(std::string* why) const {

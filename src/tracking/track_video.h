@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "io/curve_csv.h"
 #include "media/video_reader.h"
@@ -77,5 +78,11 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options);
 
 // The header of every track dvm writes: parameters and extra columns, no frames.
 io::Track EmptyTrack();
+
+// What a person should check in a track besides its counts, one line each naming the
+// input: the source's reports (damage, interlacing) and starts from a fit shaped as no
+// mouth (check the overlay). `dvm track` prints them; `dvm train` and `dvm batch` print
+// them and keep them in the cache with the measurements.
+std::vector<std::string> TrackNotes(const std::string& input, const TrackVideoResult& result);
 
 }  // namespace dvm::tracking

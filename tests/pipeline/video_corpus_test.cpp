@@ -163,6 +163,38 @@ TEST_F(VideoCorpus, InterlacedVideosAreMeasuredPerFieldWhenAsked) {
   EXPECT_NEAR(b[1] - b[0], 0.5 * (a[1] - a[0]), 1e-6);
   EXPECT_DOUBLE_EQ(b[0], a[0]);
   EXPECT_GT(per_field.corpus.recordings[0].ValidCount(), static_cast<long>(per_frame.corpus.recordings[0].ValidCount()));
+  // The reader's word that it deinterlaced reaches the user of the corpus.
+  ASSERT_FALSE(per_frame.outcomes[0].notes.empty());
+  EXPECT_NE(per_frame.outcomes[0].notes[0].find("interlaced"), std::string::npos) << per_frame.outcomes[0].notes[0];
+}
+
+// A track's notes (here a start from a fit shaped as no mouth, on a real face whose pale
+// upper lip scores as skin, over the speech of a rendered syllable) are the outcome's,
+// measured now or read back from the cache; a clean recording has none.
+TEST_F(VideoCorpus, WhatATrackAsksAPersonToCheckIsReportedFreshOrCached) {
+  const fs::path face = fs::path(DVM_SHARED_MEDIA) / "faces" / "pcavs_741400104.mp4";
+  if (!fs::exists(face)) GTEST_SKIP() << "no " << face;
+  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  const std::string d = Corpus();
+  const std::string mux = "ffmpeg -nostdin -v error -y -i '" + face.string() + "' -i '" + d +
+                          "/final_a1.mp4' -map 0:v -map 1:a -c copy -shortest '" + d + "/pale_a1.mp4'";
+  ASSERT_EQ(std::system(mux.c_str()), 0) << mux;
+  io::WriteFileAtomically(d + "/pale.tsv", "final_a1.mp4\ta1\npale_a1.mp4\ta1\n");
+  const pipeline::Manifest manifest = ReadManifest(d + "/pale.tsv");
+  dvm::testing::TempDir cache;
+  BuildOptions options;
+  options.cache_dir = cache.path().string();
+  const BuildResult fresh = BuildCorpus(manifest, options);
+  ASSERT_EQ(fresh.used, 2) << (fresh.bad_lines.empty() ? "" : fresh.bad_lines[0].reason);
+  EXPECT_TRUE(fresh.outcomes[0].notes.empty()) << fresh.outcomes[0].notes[0];
+  const std::vector<std::string>& notes = fresh.outcomes[1].notes;
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("pale_a1.mp4"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("shaped as no mouth"), std::string::npos) << notes[0];
+  const BuildResult cached = BuildCorpus(manifest, options);
+  EXPECT_EQ(cached.measured, 0);
+  EXPECT_TRUE(cached.outcomes[0].notes.empty());
+  EXPECT_EQ(cached.outcomes[1].notes, notes);
 }
 
 TEST_F(VideoCorpus, CacheResumesRerunsOnlyWhatIsMissingAndGivesTheSameCorpus) {
