@@ -171,6 +171,10 @@ class V4l2Source final : public FrameSource {
     parameters.parm.capture.timeperframe.denominator =
         static_cast<uint32_t>(std::lround(options.capture_fps * 1000.0));
     fps_ = options.capture_fps;
+    // A frame's period, also under V4L2_FIELD_ALTERNATE, where the fields come twice as
+    // often: so the kernel's reference driver vivid times its buffers (its capture period
+    // is timeperframe halved in that mode), and both fields of a frame share its sequence
+    // number, which CountSequenceGap counts in frames.
     if (RetryIoctl(fd_, VIDIOC_S_PARM, &parameters) == 0 &&
         parameters.parm.capture.timeperframe.numerator > 0) {
       fps_ = static_cast<double>(parameters.parm.capture.timeperframe.denominator) /
