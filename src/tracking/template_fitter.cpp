@@ -341,6 +341,22 @@ bool InsideFrame(const cv::Mat& bgr, const LipTemplate& lips) {
          lips.centre_y_px + lips.outer_lower_px * 2.0 <= bgr.rows;
 }
 
+// Whether the outer contours, and the px either side of them that Confidence compares, lie
+// in the frame. Looser than InsideFrame, whose margins are the patch's: a mouth opened
+// wide near the frame's bottom (a close-up's chin, 2 × its lower height below the corner
+// line) is still measured and scored there. With InsideFrame's margins such fits, right
+// to 0.1 px, scored 0, and counted as finding no mouth.
+bool ContoursInFrame(const cv::Mat& bgr, const LipTemplate& lips) {
+  constexpr double kMarginPx = 3.0;
+  const double c = std::abs(std::cos(lips.angle_rad)), s = std::abs(std::sin(lips.angle_rad));
+  const double tall = std::max(lips.outer_upper_px, lips.outer_lower_px);
+  const double across = c * lips.half_width_px + s * tall + kMarginPx;
+  const double up = s * lips.half_width_px + c * lips.outer_upper_px + kMarginPx;
+  const double down = s * lips.half_width_px + c * lips.outer_lower_px + kMarginPx;
+  return lips.centre_x_px - across >= 0.0 && lips.centre_x_px + across <= bgr.cols - 1.0 &&
+         lips.centre_y_px - up >= 0.0 && lips.centre_y_px + down <= bgr.rows - 1.0;
+}
+
 // Whether InsideFrame could hold at some centre: the template is small enough for the frame.
 bool FitsInFrame(const cv::Mat& bgr, const LipTemplate& lips) {
   return 3.0 * lips.half_width_px <= bgr.cols + 1.0 &&
@@ -566,7 +582,7 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
   // no worse, but a 40 px mouth's thin upper lip over teeth at noise 5 then collapsed onto
   // the teeth (bench_tracking's case: opening MAE 0.44 → 0.53 px, over its target).
   result.measures.width_px += unmixed_extra_px;
-  result.confidence = InsideFrame(bgr, current) ? Confidence(patch, g) : 0.0;
+  result.confidence = ContoursInFrame(bgr, current) ? Confidence(patch, g) : 0.0;
   return result;
 }
 

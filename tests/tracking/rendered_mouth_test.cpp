@@ -139,6 +139,8 @@ double WideOpenError(double mw0, const render::MouthParametersMw& open) {
     if (!tracker) tracker.emplace(AroundTheMouth(truth, mw0));
     const MouthObservation seen = tracker->Track(Image(frame));
     EXPECT_TRUE(seen.ok) << "MW0 " << mw0 << " frame " << k;
+    // Its chin near the frame's bottom, the mouth is still scored (ContoursInFrame).
+    EXPECT_GT(seen.confidence, 0.5) << "MW0 " << mw0 << " frame " << k;
     if (f == 1.0) worst = std::max(worst, std::abs(seen.measures.opening_px - truth.shape_px.opening_px));
   }
   return worst;
@@ -164,7 +166,10 @@ TEST(RenderedMouth, OnlyTheFirstFrameSearchesForTheMouth) {
 // from the outer one, and the opening read 1.9 px small. Stretched further (a reference
 // model whose "a" has upper 0.16 and lower 0.39 about an opening of 0.5), both lips are
 // drawn at the renderer's thinnest, 0.025 of the width (1.5 px at 60 px); a limit of 0.08
-// of the half-width read that opening 1.8 px small at 60 px and 2.3 px at 100.
+// of the half-width read that opening 1.8 px small at 60 px and 2.3 px at 100. Opened that
+// wide, the lower lip comes within 2 × its height of the frame's bottom, where the fit's
+// confidence had been 0 however right the fit (the patch's margins, not the contours,
+// were asked to lie in the frame).
 TEST(RenderedMouth, WideOpenMouthsStretchedLowerLipIsMeasured) {
   for (const double mw0 : {60.0, 100.0}) {
     EXPECT_LT(WideOpenError(mw0, {0.95, 0.5, 0.18, 0.42}), 0.03 * mw0) << "MW0 " << mw0;
