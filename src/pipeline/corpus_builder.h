@@ -52,8 +52,10 @@ namespace dvm::pipeline {
 // what `dvm track` writes for a recording changes (the fits, the frames the reader gives
 // and their times) or the segmentation does. 3: interlaced video deinterlaced, exact
 // timestamps, and the tracker's changes since 2. 4: interior darker than the skin.
-// 5: starts shaped as no mouth passed over, thin gaps read off the seam.
-inline constexpr const char* kMeasureVersion = "dvm-measure/5";
+// 5: starts shaped as no mouth passed over, thin gaps read off the seam. 6: fits scored
+// wherever their contours lie in the frame, frames without a mouth lost while the track
+// goes on.
+inline constexpr const char* kMeasureVersion = "dvm-measure/6";
 
 struct MeasureOptions {
   audio::SegmenterOptions segmenter;

@@ -178,15 +178,22 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
   const FitResult fit = fitter_.Fit(bgr, colours_, last_, &last_, hints);
   const double scale = fit.lips.half_width_px / reference_half_width_px_;
   const bool plausible = scale > 0.5 && scale < 2.0 && std::isfinite(fit.lips.centre_x_px);
-  if (!plausible || fit.confidence < options_.lost_confidence) {
-    ++poor_fits_;
-  } else {
-    poor_fits_ = 0;
-  }
+  const bool poor = !plausible || fit.confidence < options_.lost_confidence;
+  poor_fits_ = poor ? poor_fits_ + 1 : 0;
   MouthObservation seen{true, fit.lips, fit.measures, fit.confidence};
   if (poor_fits_ >= options_.lost_after_frames || !plausible) {
     tracking_ = false;
     frames_since_search_ = options_.search_interval_frames;  // search again on the next frame
+    seen.ok = false;
+    last_observation_ = seen;
+    return seen;
+  }
+  if (poor) {
+    // The fit found no mouth here (a hand, a blur, a turn): this frame is lost, and the
+    // next is fitted from the last good fit, not from this one. Carried on from, such fits
+    // ran away: on pcavs_00015 (cut as compare.py's crop at 2, 0) a template fitted with confidence 0 grew 2.5 px wider open
+    // a frame for seven frames (28 to 57 px, where the mouth opened 4), and those frames
+    // were reported as measured.
     seen.ok = false;
     last_observation_ = seen;
     return seen;

@@ -168,19 +168,18 @@ TEST_F(VideoCorpus, InterlacedVideosAreMeasuredPerFieldWhenAsked) {
   EXPECT_NE(per_frame.outcomes[0].notes[0].find("interlaced"), std::string::npos) << per_frame.outcomes[0].notes[0];
 }
 
-// A track's notes (here a start from a fit shaped as no mouth, on a real face whose pale
-// upper lip scores as skin, over the speech of a rendered syllable) are the outcome's,
-// measured now or read back from the cache; a clean recording has none.
+// A track's notes (here the frames where the mouth was lost: a rendered recording with
+// four frames painted over) are the outcome's, measured now or read back from the cache;
+// a clean recording has none.
 TEST_F(VideoCorpus, WhatATrackAsksAPersonToCheckIsReportedFreshOrCached) {
-  const fs::path face = fs::path(DVM_SHARED_MEDIA) / "faces" / "pcavs_741400104.mp4";
-  if (!fs::exists(face)) GTEST_SKIP() << "no " << face;
   if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
   const std::string d = Corpus();
-  const std::string mux = "ffmpeg -nostdin -v error -y -i '" + face.string() + "' -i '" + d +
-                          "/final_a1.mp4' -map 0:v -map 1:a -c copy -shortest '" + d + "/pale_a1.mp4'";
-  ASSERT_EQ(std::system(mux.c_str()), 0) << mux;
-  io::WriteFileAtomically(d + "/pale.tsv", "final_a1.mp4\ta1\npale_a1.mp4\ta1\n");
-  const pipeline::Manifest manifest = ReadManifest(d + "/pale.tsv");
+  const std::string paint = "ffmpeg -nostdin -v error -y -i '" + d + "/final_a1.mp4' -vf "
+                            "\"drawbox=x=0:y=0:w=iw:h=ih:color=gray:t=fill:enable='between(n,5,8)'\" "
+                            "-c:v libx264 -crf 18 -c:a copy '" + d + "/covered_a1.mp4'";
+  ASSERT_EQ(std::system(paint.c_str()), 0) << paint;
+  io::WriteFileAtomically(d + "/covered.tsv", "final_a1.mp4\ta1\ncovered_a1.mp4\ta1\n");
+  const pipeline::Manifest manifest = ReadManifest(d + "/covered.tsv");
   dvm::testing::TempDir cache;
   BuildOptions options;
   options.cache_dir = cache.path().string();
@@ -188,9 +187,10 @@ TEST_F(VideoCorpus, WhatATrackAsksAPersonToCheckIsReportedFreshOrCached) {
   ASSERT_EQ(fresh.used, 2) << (fresh.bad_lines.empty() ? "" : fresh.bad_lines[0].reason);
   EXPECT_TRUE(fresh.outcomes[0].notes.empty()) << fresh.outcomes[0].notes[0];
   const std::vector<std::string>& notes = fresh.outcomes[1].notes;
+  EXPECT_EQ(fresh.outcomes[1].lost_frames, 4);
   ASSERT_EQ(notes.size(), 1u);
-  EXPECT_NE(notes[0].find("pale_a1.mp4"), std::string::npos) << notes[0];
-  EXPECT_NE(notes[0].find("shaped as no mouth"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("covered_a1.mp4"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("lost on 4 of "), std::string::npos) << notes[0];
   const BuildResult cached = BuildCorpus(manifest, options);
   EXPECT_EQ(cached.measured, 0);
   EXPECT_TRUE(cached.outcomes[0].notes.empty());

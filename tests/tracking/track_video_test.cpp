@@ -550,5 +550,29 @@ TEST(LipTracker, SaysWhenItStartedFromAFitShapedAsNoMouth) {
   EXPECT_FALSE(next.implausible_start);  // only the frame that started it
 }
 
+// A frame with no mouth in it while tracking (here a frame of bare skin between drawn
+// mouths: a hand before the face, a cut) fits with no confidence. It is lost, and the
+// next frame is fitted from the last good fit. Before, the fit was reported as measured
+// (ok, 98 px wide and 127 px open on a 60 px mouth at the same spot in a rendered video)
+// and the next frames fitted from it, some of them still at confidence 0.
+TEST(LipTracker, AFrameWithoutAMouthIsLostAndTheNextFittedFromTheLastGoodOne) {
+  const Rendered r = Render(60.0, DrawStyle::kSplines, 2.0, 0.7, 12, 5);
+  TrackerOptions options;
+  options.roi = cv::Rect(r.roi.x, r.roi.y, r.roi.width, r.roi.height);
+  LipTracker tracker(options);
+  for (int k = 0; k < 6; ++k) ASSERT_TRUE(tracker.Track(r.frames[k]).ok) << "frame " << k;
+  const cv::Mat bare(r.frames[0].size(), CV_8UC3, cv::Scalar(120, 150, 200));
+  const MouthObservation hidden = tracker.Track(bare);
+  EXPECT_FALSE(hidden.ok);
+  EXPECT_LT(hidden.confidence, options.lost_confidence);
+  for (int k = 6; k < 12; ++k) {
+    const MouthObservation seen = tracker.Track(r.frames[k]);
+    ASSERT_TRUE(seen.ok) << "frame " << k;
+    EXPECT_FALSE(seen.searched) << "frame " << k;  // the track was not lost
+    EXPECT_NEAR(seen.measures.width_px, r.truth[k].width_px, 1.5) << "frame " << k;
+    EXPECT_NEAR(seen.measures.opening_px, r.truth[k].opening_px, 1.5) << "frame " << k;
+  }
+}
+
 }  // namespace
 }  // namespace dvm::tracking
