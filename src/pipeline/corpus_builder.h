@@ -54,7 +54,7 @@ namespace dvm::pipeline {
 // timestamps, and the tracker's changes since 2. 4: interior darker than the skin.
 // 5: starts shaped as no mouth passed over, thin gaps read off the seam. 6: fits scored
 // wherever their contours lie in the frame, frames without a mouth lost while the track
-// goes on.
+// goes on, lips drawn around a gap taken for them.
 inline constexpr const char* kMeasureVersion = "dvm-measure/6";
 
 struct MeasureOptions {

@@ -35,6 +35,40 @@ bool PlausibleStart(const LipTemplate& lips) {
   return closed >= kThinnestStartLips * width && closed <= kThickestStartLips * width;
 }
 
+// Where every start fitted the dark gap between pale lips as the lips, a start is tried
+// from lips drawn around that gap: the gap as the open mouth, an upper lip
+// kGapUpperLipShare and a lower lip kGapLowerLipShare of the width thick outside it,
+// thinner than the landmark net's median lips (0.12 and 0.19 of the width on GRID and
+// the faces clips), so that the fit grows them out to their edges rather than shrinking
+// them from the skin, whose colours a thicker start teaches as the lips' (upper 0.14,
+// lower 0.18: on pcavs_741400104's first frame that start grew to 5000 px wide). Only a
+// gap no taller than kMostGapHeightShare of its width: one taller is an open mouth whose
+// lips the fit missed (pcavs_00015's, 0.42 of the width), and lips drawn around it make
+// a mouth taller than any.
+constexpr double kGapUpperLipShare = 0.06;
+constexpr double kGapLowerLipShare = 0.16;
+constexpr double kMostGapHeightShare = 0.3;
+
+bool GapTakenForLips(const LipTemplate& lips) {
+  const double width = 2.0 * lips.half_width_px;
+  const double height = lips.outer_upper_px + lips.outer_lower_px;
+  return height - lips.opening_px() < kThinnestStartLips * width && height < kMostGapHeightShare * width;
+}
+
+MouthStart LipsAroundGap(const cv::Mat& bgr, const LipTemplate& gap) {
+  MouthStart start;
+  const double width = 2.0 * gap.half_width_px;
+  start.lips = gap;
+  start.lips.angle_rad = 0.0;
+  start.lips.inner_upper_px = gap.outer_upper_px;
+  start.lips.inner_lower_px = gap.outer_lower_px;
+  start.lips.inner_half_width_px = 0.9 * gap.half_width_px;
+  start.lips.outer_upper_px = gap.outer_upper_px + kGapUpperLipShare * width;
+  start.lips.outer_lower_px = gap.outer_lower_px + kGapLowerLipShare * width;
+  start.samples = TemplateFitter::SampleColours(bgr, start.lips);
+  return start;
+}
+
 // A start's corner line lies within this of the image's horizontal. The frontal-face
 // cascade finds faces within about 15° of upright, and a mouth that turns further turns
 // while it is tracked, not at a start. A start turned past it has fitted something else:
@@ -107,7 +141,8 @@ bool LipTracker::Start(const cv::Mat& bgr, bool* plausible) {
   // fallback): colours from its first guess, then fits that relearn colours from
   // themselves; the first that is confident enough and plausibly shaped (PlausibleStart)
   // is taken. (Not the most confident: a dark gap between the lips contrasts with skin
-  // more than a pale lower lip does.) Failing that, the most confident.
+  // more than a pale lower lip does.) Failing that, lips drawn around a gap taken for the
+  // lips (LipsAroundGap), and failing that too, the most confident.
   FitResult best;
   LipColourModel best_colours;
   bool best_sure = false;  // confident enough and plausible
@@ -137,6 +172,7 @@ bool LipTracker::Start(const cv::Mat& bgr, bool* plausible) {
   if (best.confidence < kSureStartConfidence || !best_sure) {
     if (std::optional<MouthStart> grown = MouthFinder::FindMouth(bgr, region, /*grow=*/true)) try_start(*grown);
   }
+  if (!best_sure && best.confidence > 0.0 && GapTakenForLips(best.lips)) try_start(LipsAroundGap(bgr, best.lips));
   if (best.confidence < options_.start_confidence) return false;
   *plausible = best_sure;
   colours_ = best_colours;

@@ -527,10 +527,13 @@ TEST(LipTracker, AStartTurnedOnItsSideIsNotTaken) {
   EXPECT_NEAR(seen.lips.centre_y_px, 114.4, 3.0);
 }
 
-// On pcavs_741400104's first frame every start candidate fits the dark gap between the
-// pale lips as the lips (0.03–0.10 of the width thick; the landmark net's 0.29), and the
-// most confident of them is taken for want of a better one: the observation says so, so
-// that `dvm track` can tell the user to check the overlay. (No GRID clip starts so:
+cv::Mat MatOf(media::VideoFrame& frame) { return cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()); }
+
+// On pcavs_741400104 cut 6 px narrower and shorter (at 2, 0; compare.py's second crop,
+// here in memory) every start candidate fits the dark gap between the pale lips as the
+// lips, and so do lips drawn around that gap (LipTracker::Start): the most confident is
+// taken for want of a better one, and the observation says so, so that `dvm track` can
+// tell the user to check the overlay. (No GRID clip starts so:
 // TrackVideo.NeverLosesTheMouthOnGrid.)
 TEST(LipTracker, SaysWhenItStartedFromAFitShapedAsNoMouth) {
   const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "faces" / "pcavs_741400104.mp4";
@@ -538,16 +541,39 @@ TEST(LipTracker, SaysWhenItStartedFromAFitShapedAsNoMouth) {
   auto source = media::OpenFrameSource(clip.string(), {});
   media::VideoFrame frame;
   ASSERT_TRUE(source->Next(&frame));
+  const cv::Rect cut(2, 0, frame.width - 6, frame.height - 6);
   LipTracker tracker{TrackerOptions{}};
-  const MouthObservation seen = tracker.Track(cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()));
+  const MouthObservation seen = tracker.Track(MatOf(frame)(cut).clone());
   ASSERT_TRUE(seen.searched);
   ASSERT_TRUE(seen.ok);
   EXPECT_TRUE(seen.implausible_start);
   const double closed = seen.lips.outer_upper_px + seen.lips.outer_lower_px - seen.lips.opening_px();
   EXPECT_LT(closed, 0.15 * 2.0 * seen.lips.half_width_px);
   ASSERT_TRUE(source->Next(&frame));
-  const MouthObservation next = tracker.Track(cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()));
+  const MouthObservation next = tracker.Track(MatOf(frame)(cut).clone());
   EXPECT_FALSE(next.implausible_start);  // only the frame that started it
+}
+
+// On pcavs_741400104's first frame, whole, every candidate fitted the dark gap between the
+// pale lips as the lips (0.03–0.10 of the width thick), 51.9 px wide and 8.0 px tall where
+// the 68-point landmark net puts the mouth 45.8 px wide and 18.1 tall. Lips drawn around
+// the gap give a start shaped as a mouth: 44.8 wide and 17.4 tall, its lips 0.31 of the
+// width thick (the net's 0.29), and the observation does not say it is misshapen.
+TEST(LipTracker, DrawsLipsAroundAGapTakenForThem) {
+  const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "faces" / "pcavs_741400104.mp4";
+  if (!fs::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
+  auto source = media::OpenFrameSource(clip.string(), {});
+  media::VideoFrame frame;
+  ASSERT_TRUE(source->Next(&frame));
+  LipTracker tracker{TrackerOptions{}};
+  const MouthObservation seen = tracker.Track(MatOf(frame));
+  ASSERT_TRUE(seen.searched);
+  ASSERT_TRUE(seen.ok);
+  EXPECT_FALSE(seen.implausible_start);
+  EXPECT_NEAR(seen.measures.width_px, 45.8, 2.5);
+  const double height = seen.lips.outer_upper_px + seen.lips.outer_lower_px;
+  EXPECT_NEAR(height, 18.1, 3.0);
+  EXPECT_GT(height - seen.lips.opening_px(), kThinnestStartLips * seen.measures.width_px);
 }
 
 // A frame with no mouth in it while tracking (here a frame of bare skin between drawn
