@@ -20,7 +20,9 @@ int main(int argc, char** argv) {
       "`dvm train` (with --cache, measurements cached by `dvm batch` are reused); ready\n"
       "TRACK.csv|LABELS pairs are read as they are, so a rendered corpus's truth.csv with\n"
       "its TextGrid measures a model against the truth. Bad lines are reported on stderr\n"
-      "and left out; exit 1 when no line can be evaluated.",
+      "and left out, and what a used video's track asks a person to check (lost frames, a\n"
+      "start shaped as no mouth, interlacing) is printed too and listed per recording in\n"
+      "the report's notes; exit 1 when no line can be evaluated.",
       [&](CLI::App& app) {
         app.add_option("--model", model_path, "model JSON")->required();
         app.add_option("manifest", manifest_path, "corpus manifest TSV")->required();

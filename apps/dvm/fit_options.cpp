@@ -12,7 +12,9 @@ namespace dvm::app {
 const char* const kBadLinesHelp =
     "A manifest line that cannot be used (missing or unreadable file, corrupt video, no face\n"
     "found, illegal pinyin, audio that does not hold the transcript, …) is reported on\n"
-    "stderr as MANIFEST:LINE: MEDIA: reason and left out; the others are used.\n"
+    "stderr as MANIFEST:LINE: MEDIA: reason and left out; the others are used. What a\n"
+    "used video's track asks a person to check (frames where the mouth was lost, a start\n"
+    "from a fit shaped as no mouth, interlacing) is printed as MANIFEST:LINE: note.\n"
     "Exit status: 0 when a model was written (even if some lines were bad: see stderr),\n"
     "1 when no line is trainable, when any line is bad under --strict, or on another\n"
     "failure (then no model is written); 2 on a usage error.";
