@@ -65,6 +65,13 @@ class VideoCorpus : public ::testing::Test {
     if (!dir_) GTEST_SKIP() << "no face photo " << render::kSampleFacePhoto << " (package facedetect)";
   }
   static std::string Corpus() { return dir_->File("corpus"); }
+  // The corpus' final_a1.mp4 through ffmpeg with `video_options` (filters, codec) into
+  // Corpus()/name, its sound copied.
+  static void Derive(const std::string& video_options, const std::string& name) {
+    const std::string command = "ffmpeg -nostdin -v error -y -i '" + Corpus() + "/final_a1.mp4' " + video_options +
+                                " -c:a copy '" + Corpus() + "/" + name + "'";
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  }
   static std::string ManifestPath() { return Corpus() + "/manifest.tsv"; }
 
   static dvm::testing::TempDir* dir_;
@@ -140,9 +147,8 @@ TEST_F(VideoCorpus, BadLinesAreReportedAndTheGoodOnesUsed) {
 TEST_F(VideoCorpus, InterlacedVideosAreMeasuredPerFieldWhenAsked) {
   if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
   const std::string d = Corpus();
-  const std::string weave = "ffmpeg -nostdin -v error -y -i '" + d + "/final_a1.mp4' -vf tinterlace=mode=interleave_top "
-                            "-flags +ildct+ilme -c:v libx264 -crf 18 -x264-params tff=1 -c:a copy '" + d + "/woven_a1.mp4'";
-  ASSERT_EQ(std::system(weave.c_str()), 0) << weave;
+  Derive("-vf tinterlace=mode=interleave_top -flags +ildct+ilme -c:v libx264 -crf 18 -x264-params tff=1",
+         "woven_a1.mp4");
   io::WriteFileAtomically(d + "/woven.tsv", "woven_a1.mp4\ta1\n");
   const pipeline::Manifest manifest = ReadManifest(d + "/woven.tsv");
   dvm::testing::TempDir cache;
@@ -174,10 +180,8 @@ TEST_F(VideoCorpus, InterlacedVideosAreMeasuredPerFieldWhenAsked) {
 TEST_F(VideoCorpus, WhatATrackAsksAPersonToCheckIsReportedFreshOrCached) {
   if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
   const std::string d = Corpus();
-  const std::string paint = "ffmpeg -nostdin -v error -y -i '" + d + "/final_a1.mp4' -vf "
-                            "\"drawbox=x=0:y=0:w=iw:h=ih:color=gray:t=fill:enable='between(n,5,8)'\" "
-                            "-c:v libx264 -crf 18 -c:a copy '" + d + "/covered_a1.mp4'";
-  ASSERT_EQ(std::system(paint.c_str()), 0) << paint;
+  Derive("-vf \"drawbox=x=0:y=0:w=iw:h=ih:color=gray:t=fill:enable='between(n,5,8)'\" -c:v libx264 -crf 18",
+         "covered_a1.mp4");
   io::WriteFileAtomically(d + "/covered.tsv", "final_a1.mp4\ta1\ncovered_a1.mp4\ta1\n");
   const pipeline::Manifest manifest = ReadManifest(d + "/covered.tsv");
   dvm::testing::TempDir cache;
