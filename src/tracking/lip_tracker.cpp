@@ -227,9 +227,9 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
   if (poor) {
     // The fit found no mouth here (a hand, a blur, a turn): this frame is lost, and the
     // next is fitted from the last good fit, not from this one. Carried on from, such fits
-    // ran away: on pcavs_00015 (cut as compare.py's crop at 2, 0) a template fitted with confidence 0 grew 2.5 px wider open
-    // a frame for seven frames (28 to 57 px, where the mouth opened 4), and those frames
-    // were reported as measured.
+    // ran away: on pcavs_00015 (cut as compare.py's crop at 2, 0) a template fitted with
+    // confidence 0 opened 2.5 px further on each of seven frames (28 to 57 px, where the
+    // mouth opened 4), and those frames were reported as measured.
     seen.ok = false;
     last_observation_ = seen;
     return seen;

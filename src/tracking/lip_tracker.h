@@ -42,7 +42,8 @@ struct TrackerOptions {
   double tip_reach_adaptation = 0.05;
   double adapt_confidence = 0.6;    // only frames at least this confident teach colours
   double start_confidence = 0.2;    // a first fit needs this to start tracking
-  double lost_confidence = 0.12;    // a fit below this loses its frame (the next starts from the last good fit)
+  double lost_confidence = 0.12;    // a fit below this loses its frame (the next is fitted
+                                    // from the last good fit)
   int lost_after_frames = 8;        // consecutive such fits that lose the track (search again)
   int search_interval_frames = 5;   // frames between searches while lost
 
