@@ -29,10 +29,13 @@ constexpr double kSureStartConfidence = 0.5;
 // taken only when no candidate is both plausible and confident enough: on the faces clips
 // every candidate may fit the dark gap between pale lips as the lips (0.03–0.10 of the
 // width), and a start there still tracks the gap's opening.
+double ClosedLipsShare(const LipTemplate& lips) {
+  return (lips.outer_upper_px + lips.outer_lower_px - lips.opening_px()) / (2.0 * lips.half_width_px);
+}
+
 bool PlausibleStart(const LipTemplate& lips) {
-  const double closed = lips.outer_upper_px + lips.outer_lower_px - lips.opening_px();
-  const double width = 2.0 * lips.half_width_px;
-  return closed >= kThinnestStartLips * width && closed <= kThickestStartLips * width;
+  const double share = ClosedLipsShare(lips);
+  return share >= kThinnestStartLips && share <= kThickestStartLips;
 }
 
 // Where every start fitted the dark gap between pale lips as the lips, a start is tried
@@ -50,9 +53,8 @@ constexpr double kGapLowerLipShare = 0.16;
 constexpr double kMostGapHeightShare = 0.3;
 
 bool GapTakenForLips(const LipTemplate& lips) {
-  const double width = 2.0 * lips.half_width_px;
   const double height = lips.outer_upper_px + lips.outer_lower_px;
-  return height - lips.opening_px() < kThinnestStartLips * width && height < kMostGapHeightShare * width;
+  return ClosedLipsShare(lips) < kThinnestStartLips && height < kMostGapHeightShare * 2.0 * lips.half_width_px;
 }
 
 MouthStart LipsAroundGap(const cv::Mat& bgr, const LipTemplate& gap) {
@@ -217,19 +219,17 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
   const bool poor = !plausible || fit.confidence < options_.lost_confidence;
   poor_fits_ = poor ? poor_fits_ + 1 : 0;
   MouthObservation seen{true, fit.lips, fit.measures, fit.confidence};
-  if (poor_fits_ >= options_.lost_after_frames || !plausible) {
-    tracking_ = false;
-    frames_since_search_ = options_.search_interval_frames;  // search again on the next frame
-    seen.ok = false;
-    last_observation_ = seen;
-    return seen;
-  }
   if (poor) {
     // The fit found no mouth here (a hand, a blur, a turn): this frame is lost, and the
     // next is fitted from the last good fit, not from this one. Carried on from, such fits
     // ran away: on pcavs_00015 (cut as compare.py's crop at 2, 0) a template fitted with
     // confidence 0 opened 2.5 px further on each of seven frames (28 to 57 px, where the
-    // mouth opened 4), and those frames were reported as measured.
+    // mouth opened 4), and those frames were reported as measured. After enough of them,
+    // or one far from the mouth's size, the track is lost: search again on the next frame.
+    if (poor_fits_ >= options_.lost_after_frames || !plausible) {
+      tracking_ = false;
+      frames_since_search_ = options_.search_interval_frames;
+    }
     seen.ok = false;
     last_observation_ = seen;
     return seen;
