@@ -18,24 +18,35 @@ constexpr int kStartRounds = 3;
 // more confident start kept.
 constexpr double kSureStartConfidence = 0.5;
 // A start's closed lips are between kThinnestStartLips and kThickestStartLips of its width
-// thick (see lip_tracker.h). The landmark net's lips on GRID's 11 speakers and the two
-// faces clips are 0.25–0.47 of the width (1st to 99th percentile of every frame), this
-// tracker's fits on GRID 0.16–0.72. A start beyond has fitted something else: on GRID's
-// lwbsza, cut 6 px smaller at two of compare.py's eight offsets, the blob grown for a
-// shadowed upper lip (see kSureStartConfidence) fitted a template 1.26 times as tall as
-// wide, more confident (0.63) than the lips' own start (0.50), and the whole clip was
-// tracked so (0.9–1.4 of the width thick), its opening's r against the landmarks 0.47 and
-// 0.24 (0.78–0.81 on the other crops, and 0.80 and 0.78 on these two now). Such a start is
-// taken only when no candidate is both plausible and confident enough: on the faces clips
-// every candidate may fit the dark gap between pale lips as the lips (0.03–0.10 of the
-// width), and a start there still tracks the gap's opening.
+// thick, and its lower lip at least kThinnestStartLowerLip (see lip_tracker.h). The
+// landmark net's lips on GRID's 11 speakers and the two faces clips are 0.25–0.47 of the
+// width (1st to 99th percentile of every frame), this tracker's fits on GRID 0.16–0.72. A
+// start beyond has fitted something else: on GRID's lwbsza, cut 6 px smaller at two of
+// compare.py's eight offsets, the blob grown for a shadowed upper lip (see
+// kSureStartConfidence) fitted a template 1.26 times as tall as wide, more confident (0.63)
+// than the lips' own start (0.50), and the whole clip was tracked so (0.9–1.4 of the width
+// thick), its opening's r against the landmarks 0.47 and 0.24 (0.78–0.81 on the other
+// crops, and 0.80 and 0.78 on these two now). Such a start is taken only when no candidate
+// is both plausible and confident enough: on the faces clips every candidate may fit the
+// dark gap between pale lips as the lips (0.03–0.10 of the width), and a start there still
+// tracks the gap's opening. The lower lip: the landmark net's (points 57 to 66) is
+// 0.15–0.31 of the width on every GRID and faces frame, and every GRID start's 0.20 or
+// more, but pcavs_00015's wide-open first frame fitted the upper lip and the dark mouth
+// with no lower lip at all (0.06, the closed lips 0.27 all the same). A threshold of 0.15
+// passed over starts with thin but real lower lips there too: over compare.py's crops the
+// faces' opening r was 0.45, against 0.51 at 0.08.
+double LowerLipShare(const LipTemplate& lips) {
+  return (lips.outer_lower_px - lips.inner_lower_px) / (2.0 * lips.half_width_px);
+}
+
 double ClosedLipsShare(const LipTemplate& lips) {
   return (lips.outer_upper_px + lips.outer_lower_px - lips.opening_px()) / (2.0 * lips.half_width_px);
 }
 
 bool PlausibleStart(const LipTemplate& lips) {
   const double share = ClosedLipsShare(lips);
-  return share >= kThinnestStartLips && share <= kThickestStartLips;
+  return share >= kThinnestStartLips && share <= kThickestStartLips &&
+         LowerLipShare(lips) >= kThinnestStartLowerLip;
 }
 
 // Where every start fitted the dark gap between pale lips as the lips, a start is tried
@@ -113,6 +124,7 @@ bool TrackerOptions::IsValid(std::string* why) const {
   if (!(start_confidence >= 0.0 && start_confidence < 1.0)) return fail("start_confidence must be in [0, 1)");
   if (lost_after_frames < 1) return fail("lost_after_frames must be >= 1");
   if (search_interval_frames < 1) return fail("search_interval_frames must be >= 1");
+  if (implausible_start_searches < 0) return fail("implausible_start_searches must be >= 0");
   return fit.IsValid(why);
 }
 
@@ -200,6 +212,19 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
     frames_since_search_ = 0;
     bool plausible = true;
     tracking_ = Start(bgr, &plausible);
+    // A start shaped as no mouth is passed over for the first few searches: the frames stay
+    // lost (TrackVideo tracks them backwards once a start is taken), and a later frame may
+    // show the lips better. On pcavs_00015 the first frame's start, wide open, had no lower
+    // lip; frame 10's has one, and the opening's r against the landmark net over
+    // compare.py's eight crops went 0.39 → 0.60.
+    if (tracking_ && !plausible && implausible_searches_ < options_.implausible_start_searches) {
+      ++implausible_searches_;
+      tracking_ = false;
+    }
+    if (tracking_) {
+      implausible_searches_ = 0;
+      implausible_track_ = !plausible;
+    }
     poor_fits_ = 0;
     MouthObservation seen = last_observation_;
     seen.searched = true;
@@ -209,6 +234,22 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
       seen.confidence = 0.0;
     }
     return seen;
+  }
+  // Tracking from a start shaped as no mouth, the mouth is still searched for every
+  // search_interval_frames, and the first start shaped as one takes over (on a copy, so that
+  // a search that finds none leaves the track as it was).
+  if (implausible_track_ && ++frames_since_search_ >= options_.search_interval_frames) {
+    frames_since_search_ = 0;
+    LipTracker probe = *this;
+    bool plausible = false;
+    if (probe.Start(bgr, &plausible) && plausible) {
+      *this = std::move(probe);
+      implausible_track_ = false;
+      poor_fits_ = 0;
+      MouthObservation seen = last_observation_;
+      seen.searched = true;
+      return seen;
+    }
   }
   FitHints hints = hints_;
   const double reach_adaptation = ReachAdaptation(options_.tip_reach_adaptation, hints_.rest_half_width_px);

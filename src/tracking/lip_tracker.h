@@ -20,11 +20,14 @@
 
 namespace dvm::tracking {
 
-// A start's closed lips (both outer heights less the gap) between these shares of its width
-// thick are shaped as a mouth is; one beyond is taken only when no plausible start is
-// confident enough (MouthObservation::implausible_start).
+// A start whose closed lips (both outer heights less the gap) are between the first two
+// shares of its width thick, and whose lower lip is at least kThinnestStartLowerLip of it
+// at the middle, is shaped as a mouth is. One that is not is taken only when no plausible
+// start is confident enough, and only after TrackerOptions::implausible_start_searches
+// searches have passed over such starts (MouthObservation::implausible_start).
 inline constexpr double kThinnestStartLips = 0.15;
 inline constexpr double kThickestStartLips = 0.8;
+inline constexpr double kThinnestStartLowerLip = 0.08;
 
 struct TrackerOptions {
   std::optional<cv::Rect> roi;  // search the mouth here instead of below a detected face
@@ -46,6 +49,11 @@ struct TrackerOptions {
                                     // from the last good fit)
   int lost_after_frames = 8;        // consecutive such fits that lose the track (search again)
   int search_interval_frames = 5;   // frames between searches while lost
+  // Searches (one every search_interval_frames) that pass over a start shaped as no mouth
+  // is, before one is taken all the same: the frames stay lost, and TrackVideo tracks them
+  // backwards once a start is taken. While the track follows such a start, the mouth is
+  // searched for at the same interval, and the first start shaped as one takes over.
+  int implausible_start_searches = 6;
 
   bool IsValid(std::string* why) const;
 };
@@ -57,8 +65,9 @@ struct MouthObservation {
   double confidence = 0.0;  // 0..1
   bool searched = false;    // this frame ran the search for the mouth (face cascade, start)
   // The search started tracking from a fit shaped as no mouth is (lips thinner than
-  // kThinnestStartLips of the width or thicker than kThickestStartLips), for want of a
-  // plausible one: on pale lips, the fit may hold the dark line between them for the lips.
+  // kThinnestStartLips of the width or thicker than kThickestStartLips, or a lower lip
+  // thinner than kThinnestStartLowerLip), for want of a plausible one: on pale lips, the
+  // fit may hold the dark line between them for the lips.
   bool implausible_start = false;
 };
 
@@ -87,6 +96,8 @@ class LipTracker {
   FitHints hints_;
   int reach_frames_ = 0;  // confident frames whose reach has been blended in
   int poor_fits_ = 0;
+  bool implausible_track_ = false;  // tracking from a start shaped as no mouth is
+  int implausible_searches_ = 0;  // searches since the track was lost that passed over one
   int frames_since_search_ = 0;
   bool searched_ = false;
   MouthObservation last_observation_;

@@ -141,9 +141,10 @@ io::Track EmptyTrack() {
 std::vector<std::string> TrackNotes(const std::string& input, const TrackVideoResult& result) {
   std::vector<std::string> notes = result.source.messages;
   if (result.implausible_starts > 0) {
-    char bounds[96];
-    std::snprintf(bounds, sizeof bounds, "lips thinner than %g of its width or thicker than %g",
-                  kThinnestStartLips, kThickestStartLips);
+    char bounds[128];
+    std::snprintf(bounds, sizeof bounds,
+                  "lips thinner than %g of its width or thicker than %g, or a lower lip thinner than %g",
+                  kThinnestStartLips, kThickestStartLips, kThinnestStartLowerLip);
     notes.push_back("'" + input + "': the track started " +
                     (result.implausible_starts == 1 ? std::string("once")
                                                     : std::to_string(result.implausible_starts) + " times") +

@@ -531,10 +531,11 @@ cv::Mat MatOf(media::VideoFrame& frame) { return cv::Mat(frame.height, frame.wid
 
 // On pcavs_741400104 cut 6 px narrower and shorter (at 2, 0; compare.py's second crop,
 // here in memory) every start candidate fits the dark gap between the pale lips as the
-// lips, and so do lips drawn around that gap (LipTracker::Start): the most confident is
-// taken for want of a better one, and the observation says so, so that `dvm track` can
-// tell the user to check the overlay. (No GRID clip starts so:
-// TrackVideo.NeverLosesTheMouthOnGrid.)
+// lips, and so do lips drawn around that gap (LipTracker::Start). By default that frame is
+// passed over (lost, to be tracked backwards from a later start). Once the searches that
+// may pass over such a start are spent (here none), the most confident is taken for want
+// of a better one, and the observation says so, so that `dvm track` can tell the user to
+// check the overlay. (No GRID clip starts so: TrackVideo.NeverLosesTheMouthOnGrid.)
 TEST(LipTracker, SaysWhenItStartedFromAFitShapedAsNoMouth) {
   const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "faces" / "pcavs_741400104.mp4";
   if (!fs::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
@@ -542,7 +543,13 @@ TEST(LipTracker, SaysWhenItStartedFromAFitShapedAsNoMouth) {
   media::VideoFrame frame;
   ASSERT_TRUE(source->Next(&frame));
   const cv::Rect cut(2, 0, frame.width - 6, frame.height - 6);
-  LipTracker tracker{TrackerOptions{}};
+  const MouthObservation passed = LipTracker{TrackerOptions{}}.Track(MatOf(frame)(cut).clone());
+  EXPECT_TRUE(passed.searched);
+  EXPECT_FALSE(passed.ok);
+  EXPECT_FALSE(passed.implausible_start);
+  TrackerOptions options;
+  options.implausible_start_searches = 0;
+  LipTracker tracker(options);
   const MouthObservation seen = tracker.Track(MatOf(frame)(cut).clone());
   ASSERT_TRUE(seen.searched);
   ASSERT_TRUE(seen.ok);
@@ -552,6 +559,83 @@ TEST(LipTracker, SaysWhenItStartedFromAFitShapedAsNoMouth) {
   ASSERT_TRUE(source->Next(&frame));
   const MouthObservation next = tracker.Track(MatOf(frame)(cut).clone());
   EXPECT_FALSE(next.implausible_start);  // only the frame that started it
+}
+
+// pcavs_00015's first frame is wide open (the 68-point landmark net: 13.6 px), and its
+// best start fits the upper lip and the dark mouth but no lower lip (0.9 px below the
+// corner line, 0.06 of the width thick at the middle; the net's lower lip is 15.1 px).
+// It used to be taken, and the clip tracked from it. Now such a start is passed over and
+// the mouth searched for again every few frames until a start has a lower lip (frame 10),
+// and the frames before are tracked backwards from there. Over compare.py's eight crops
+// the opening's r against the net went 0.39 → 0.60.
+TEST(LipTracker, PassesOverAStartWithoutALowerLip) {
+  const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "faces" / "pcavs_00015.mp4";
+  if (!fs::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
+  auto source = media::OpenFrameSource(clip.string(), {});
+  media::VideoFrame frame;
+  ASSERT_TRUE(source->Next(&frame));
+  TrackerOptions take_any;
+  take_any.implausible_start_searches = 0;
+  const MouthObservation taken = LipTracker(take_any).Track(MatOf(frame));
+  ASSERT_TRUE(taken.ok);
+  EXPECT_TRUE(taken.implausible_start);
+  EXPECT_LT(taken.lips.outer_lower_px - taken.lips.inner_lower_px,
+            kThinnestStartLowerLip * taken.measures.width_px);
+
+  LipTracker tracker{TrackerOptions{}};
+  MouthObservation seen = tracker.Track(MatOf(frame));
+  EXPECT_TRUE(seen.searched);
+  EXPECT_FALSE(seen.ok);
+  int started = -1;
+  for (int k = 1; k < 40 && started < 0 && source->Next(&frame); ++k) {
+    seen = tracker.Track(MatOf(frame));
+    EXPECT_FALSE(seen.implausible_start) << "frame " << k;
+    if (seen.ok && !seen.searched) ADD_FAILURE() << "frame " << k << " tracked before a start";
+    if (seen.ok && seen.searched) started = k;
+  }
+  ASSERT_GT(started, 0) << "no start in 40 frames";
+  EXPECT_GE(seen.lips.outer_lower_px - seen.lips.inner_lower_px, kThinnestStartLowerLip * seen.measures.width_px);
+  // On the whole clip the frames before the start are tracked backwards from there.
+  TrackVideoOptions options;
+  options.input = clip.string();
+  const TrackVideoResult result = TrackVideo(options);
+  EXPECT_EQ(result.implausible_starts, 0);
+  EXPECT_GE(result.backward_frames, started - 3);
+  EXPECT_LE(result.lost_frames, 3);
+}
+
+// When a start shaped as no mouth has been taken (here with no searches to pass it over),
+// the mouth is still searched for every few frames while the track follows it, and the
+// first start shaped as a mouth takes over. On pcavs_00015 cut as compare.py's (2, 0) crop
+// (in memory), the face is found on frame 5, whose start has no lower lip (0.05 of the
+// width); frame 10's has one.
+TEST(LipTracker, SearchesAgainWhileItTracksFromAStartShapedAsNoMouth) {
+  const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "faces" / "pcavs_00015.mp4";
+  if (!fs::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
+  auto source = media::OpenFrameSource(clip.string(), {});
+  media::VideoFrame frame;
+  TrackerOptions options;
+  options.implausible_start_searches = 0;
+  LipTracker tracker(options);
+  int taken_at = -1, restarted = -1;
+  for (int k = 0; k < 40 && restarted < 0 && source->Next(&frame); ++k) {
+    const cv::Rect cut(2, 0, frame.width - 6, frame.height - 6);
+    const MouthObservation seen = tracker.Track(MatOf(frame)(cut).clone());
+    if (seen.implausible_start) {
+      EXPECT_LT(taken_at, 0) << "frame " << k << ": taken twice";
+      taken_at = k;
+    } else if (taken_at >= 0) {
+      EXPECT_TRUE(seen.ok) << "frame " << k;
+      if (seen.searched) {
+        restarted = k;
+        EXPECT_GE(seen.lips.outer_lower_px - seen.lips.inner_lower_px,
+                  kThinnestStartLowerLip * seen.measures.width_px);
+      }
+    }
+  }
+  ASSERT_GE(taken_at, 0) << "no start shaped as no mouth was taken";
+  EXPECT_GT(restarted, taken_at) << "no start shaped as a mouth took over";
+  EXPECT_LE(restarted - taken_at, 3 * options.search_interval_frames);
 }
 
 // On pcavs_741400104's first frame, whole, every candidate fitted the dark gap between the
