@@ -54,8 +54,9 @@ namespace dvm::pipeline {
 // timestamps, and the tracker's changes since 2. 4: interior darker than the skin.
 // 5: starts shaped as no mouth passed over, thin gaps read off the seam. 6: fits scored
 // wherever their contours lie in the frame, frames without a mouth lost while the track
-// goes on, lips drawn around a gap taken for them.
-inline constexpr const char* kMeasureVersion = "dvm-measure/6";
+// goes on, lips drawn around a gap taken for them. 7: starts without a lower lip passed
+// over, and starts shaped as no mouth passed over for a few searches.
+inline constexpr const char* kMeasureVersion = "dvm-measure/7";
 
 struct MeasureOptions {
   audio::SegmenterOptions segmenter;
