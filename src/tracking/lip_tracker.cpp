@@ -238,8 +238,10 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
   // Tracking from a start shaped as no mouth, the mouth is still searched for every
   // search_interval_frames, and the first start shaped as one takes over (on a copy, so that
   // a search that finds none leaves the track as it was).
+  bool searched = false;
   if (implausible_track_ && ++frames_since_search_ >= options_.search_interval_frames) {
     frames_since_search_ = 0;
+    searched = true;
     LipTracker probe = *this;
     bool plausible = false;
     if (probe.Start(bgr, &plausible) && plausible) {
@@ -260,6 +262,7 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
   const bool poor = !plausible || fit.confidence < options_.lost_confidence;
   poor_fits_ = poor ? poor_fits_ + 1 : 0;
   MouthObservation seen{true, fit.lips, fit.measures, fit.confidence};
+  seen.searched = searched;
   if (poor) {
     // The fit found no mouth here (a hand, a blur, a turn): this frame is lost, and the
     // next is fitted from the last good fit, not from this one. Carried on from, such fits
