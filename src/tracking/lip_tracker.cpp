@@ -35,6 +35,8 @@ constexpr double kSureStartConfidence = 0.5;
 // with no lower lip at all (0.06, the closed lips 0.27 all the same). A threshold of 0.15
 // passed over starts with thin but real lower lips there too: over compare.py's crops the
 // faces' opening r was 0.45, against 0.51 at 0.08.
+}  // namespace
+
 double LowerLipShare(const LipTemplate& lips) {
   return (lips.outer_lower_px - lips.inner_lower_px) / (2.0 * lips.half_width_px);
 }
@@ -48,6 +50,8 @@ bool PlausibleStart(const LipTemplate& lips) {
   return share >= kThinnestStartLips && share <= kThickestStartLips &&
          LowerLipShare(lips) >= kThinnestStartLowerLip;
 }
+
+namespace {
 
 // Where every start fitted the dark gap between pale lips as the lips, a start is tried
 // from lips drawn around that gap: the gap as the open mouth, an upper lip

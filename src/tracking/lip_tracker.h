@@ -29,6 +29,13 @@ inline constexpr double kThinnestStartLips = 0.15;
 inline constexpr double kThickestStartLips = 0.8;
 inline constexpr double kThinnestStartLowerLip = 0.08;
 
+// A template's closed lips (both outer heights less the gap) and its lower lip at the
+// middle (outer less inner lower height), as shares of its width; and whether a start so
+// shaped is a mouth (the bounds above).
+double ClosedLipsShare(const LipTemplate& lips);
+double LowerLipShare(const LipTemplate& lips);
+bool PlausibleStart(const LipTemplate& lips);
+
 struct TrackerOptions {
   std::optional<cv::Rect> roi;  // search the mouth here instead of below a detected face
   std::string cascade_path = DefaultFaceCascadePath();

@@ -554,8 +554,7 @@ TEST(LipTracker, SaysWhenItStartedFromAFitShapedAsNoMouth) {
   ASSERT_TRUE(seen.searched);
   ASSERT_TRUE(seen.ok);
   EXPECT_TRUE(seen.implausible_start);
-  const double closed = seen.lips.outer_upper_px + seen.lips.outer_lower_px - seen.lips.opening_px();
-  EXPECT_LT(closed, 0.15 * 2.0 * seen.lips.half_width_px);
+  EXPECT_LT(ClosedLipsShare(seen.lips), 0.15);
   ASSERT_TRUE(source->Next(&frame));
   const MouthObservation next = tracker.Track(MatOf(frame)(cut).clone());
   EXPECT_FALSE(next.implausible_start);  // only the frame that started it
@@ -579,8 +578,7 @@ TEST(LipTracker, PassesOverAStartWithoutALowerLip) {
   const MouthObservation taken = LipTracker(take_any).Track(MatOf(frame));
   ASSERT_TRUE(taken.ok);
   EXPECT_TRUE(taken.implausible_start);
-  EXPECT_LT(taken.lips.outer_lower_px - taken.lips.inner_lower_px,
-            kThinnestStartLowerLip * taken.measures.width_px);
+  EXPECT_LT(LowerLipShare(taken.lips), kThinnestStartLowerLip);
 
   LipTracker tracker{TrackerOptions{}};
   MouthObservation seen = tracker.Track(MatOf(frame));
@@ -594,7 +592,7 @@ TEST(LipTracker, PassesOverAStartWithoutALowerLip) {
     if (seen.ok && seen.searched) started = k;
   }
   ASSERT_GT(started, 0) << "no start in 40 frames";
-  EXPECT_GE(seen.lips.outer_lower_px - seen.lips.inner_lower_px, kThinnestStartLowerLip * seen.measures.width_px);
+  EXPECT_GE(LowerLipShare(seen.lips), kThinnestStartLowerLip);
   // On the whole clip the frames before the start are tracked backwards from there.
   TrackVideoOptions options;
   options.input = clip.string();
@@ -627,12 +625,7 @@ TEST(LipTracker, SearchesAgainWhileItTracksFromAStartShapedAsNoMouth) {
     } else if (taken_at >= 0) {
       EXPECT_TRUE(seen.ok) << "frame " << k;
       // A search that found no start shaped as a mouth leaves the track as it was.
-      const double closed = seen.lips.outer_upper_px + seen.lips.outer_lower_px - seen.lips.opening_px();
-      const double lower = seen.lips.outer_lower_px - seen.lips.inner_lower_px;
-      if (seen.searched && closed >= kThinnestStartLips * seen.measures.width_px &&
-          lower >= kThinnestStartLowerLip * seen.measures.width_px) {
-        restarted = k;
-      }
+      if (seen.searched && PlausibleStart(seen.lips)) restarted = k;
     }
   }
   ASSERT_GE(taken_at, 0) << "no start shaped as no mouth was taken";
@@ -659,7 +652,7 @@ TEST(LipTracker, DrawsLipsAroundAGapTakenForThem) {
   EXPECT_NEAR(seen.measures.width_px, 45.8, 2.5);
   const double height = seen.lips.outer_upper_px + seen.lips.outer_lower_px;
   EXPECT_NEAR(height, 18.1, 3.0);
-  EXPECT_GT(height - seen.lips.opening_px(), kThinnestStartLips * seen.measures.width_px);
+  EXPECT_GT(ClosedLipsShare(seen.lips), kThinnestStartLips);
 }
 
 // A frame with no mouth in it while tracking (here a frame of bare skin between drawn
