@@ -206,6 +206,84 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
   return true;
 }
 
+namespace {
+
+// Chroma has half the rows of luma (4:2:0), so a chroma edge is good to a px: where luma
+// steps by kMinLumaStep or more within kLumaReachPx of it, the edge is the steepest such
+// step's half-way crossing (else the chroma edge as it is).
+double LumaEdgeNear(const Patch& patch, const std::vector<int>& columns, const std::vector<double>& rows,
+                    double edge) {
+  constexpr double kLumaReachPx = 1.5, kHalfStepPx = 1.25, kSpacing = 0.125;
+  constexpr double kMinLumaStep = 8.0;  // grey levels across the step
+  auto luma = [&](double t) {
+    const cv::Vec3d c = ProfileColour(patch, columns, rows, t);
+    return 0.114 * c[0] + 0.587 * c[1] + 0.299 * c[2];
+  };
+  double steepest = 0.0, at = edge;
+  for (double t = edge - kLumaReachPx; t <= edge + kLumaReachPx + 1e-9; t += kSpacing) {
+    const double step = std::abs(luma(t + 0.5) - luma(t - 0.5));
+    if (step > steepest) {
+      steepest = step;
+      at = t;
+    }
+  }
+  const double above = luma(at - kHalfStepPx), below = luma(at + kHalfStepPx);
+  if (std::abs(below - above) < kMinLumaStep) return edge;
+  const double half = 0.5 * (above + below), sign = below > above ? 1.0 : -1.0;
+  double previous = above;
+  for (double t = at - kHalfStepPx + kSpacing; t <= at + kHalfStepPx + 1e-9; t += kSpacing) {
+    const double y = luma(t);
+    if (sign * (y - half) >= 0.0) return t - kSpacing + kSpacing * (half - previous) / (y - previous);
+    previous = y;
+  }
+  return edge;
+}
+
+}  // namespace
+
+// The lower lip's outer edge is read by the scores where lip-vs-skin crosses 0, and that
+// discriminant weighs brightness: the shadow under a lower lip (darker than the lit skin,
+// and so more like the lip) passes for lip, and on GRID the edge read 1–4 px into it (by
+// eye on brbk7n and lbax4n, every 15th frame). Chroma tells them apart: the shadow keeps
+// the skin's chroma, while the lip is redder (on lbax4n's frame 60 the central column's
+// R − Y is 82–89 on the lip, 70–72 over 4 px of shadow as dark as the lip, 74 on the skin
+// beyond). Chroma (R − Y, B − Y) is affine under blur, so along the central columns' mean
+// profile the projection onto the lip→skin chroma axis passes 1/2 at the lip's edge
+// whatever the blur: the first such crossing below the lower lip's middle, found again
+// from luma near it (LumaEdgeNear).
+bool LowerLipChromaEdge(const Patch& patch, const Geometry& g, double* rows_shift) {
+  std::vector<int> columns;
+  std::vector<double> rows;
+  CentralColumns(patch, g, Curve::kLower, &columns, &rows);
+  if (columns.empty()) return false;
+  constexpr double kMinChroma = 3.0;  // grey levels between the lip's and the skin's chroma
+  constexpr double kSpacing = 0.125;  // px between profile samples
+  auto chroma = [&](double t) {
+    const cv::Vec3d c = ProfileColour(patch, columns, rows, t);
+    const double y = 0.114 * c[0] + 0.587 * c[1] + 0.299 * c[2];
+    return cv::Vec2d(c[2] - y, c[0] - y);
+  };
+  const double lip_px = g.lower - g.inner_lower;
+  if (lip_px < 2.0) return false;
+  const double lip_mid = -0.5 * lip_px;
+  const double skin_at = std::max(4.0, 0.4 * g.half);
+  const cv::Vec2d lip = chroma(lip_mid), skin = chroma(skin_at);
+  const cv::Vec2d axis = skin - lip;
+  const double norm2 = axis.dot(axis);
+  if (norm2 < kMinChroma * kMinChroma) return false;
+  double previous = 0.0;
+  for (double t = lip_mid + kSpacing; t <= skin_at + 1e-9; t += kSpacing) {
+    const double p = (chroma(t) - lip).dot(axis) / norm2;
+    if (p >= 0.5) {
+      const double edge = t - kSpacing + kSpacing * (0.5 - previous) / std::max(1e-9, p - previous);
+      *rows_shift = LumaEdgeNear(patch, columns, rows, edge) / patch.step;
+      return true;
+    }
+    previous = p;
+  }
+  return false;
+}
+
 // A gap a few px tall is too narrow for RefineGapEdge: what lies 1.5 px inside an edge
 // is already the blur of the teeth under the upper lip with the dark below them, and the
 // lips darken towards the gap. Both that read and the scores put the lower edge 1–2 px

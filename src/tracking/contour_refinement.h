@@ -17,6 +17,11 @@ double RefineCentre(const Patch& patch, const Geometry& g, Curve curve, const Fi
 // little contrast to read. See contour_refinement.cpp.
 bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* rows_shift);
 
+// The v shift (rows, down positive) that puts the outer lower contour's midpoint on the
+// chroma edge between the lower lip and the skin below it; false when the two are too alike
+// in chroma to read. See contour_refinement.cpp.
+bool LowerLipChromaEdge(const Patch& patch, const Geometry& g, double* rows_shift);
+
 // The v shifts (px, down positive) of the inner upper and lower contours' midpoints that
 // fit a blurred model of the central columns' colours across a gap a few px tall; false
 // when the gap or the pixels are too few to fit. See contour_refinement.cpp.

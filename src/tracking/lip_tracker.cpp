@@ -124,6 +124,9 @@ bool TrackerOptions::IsValid(std::string* why) const {
   if (!(tip_reach_adaptation >= 0.0 && tip_reach_adaptation <= 1.0)) {
     return fail("tip_reach_adaptation must be in [0, 1]");
   }
+  if (!(lower_edge_adaptation >= 0.0 && lower_edge_adaptation <= 1.0)) {
+    return fail("lower_edge_adaptation must be in [0, 1]");
+  }
   if (!(lost_confidence >= 0.0 && lost_confidence < 1.0)) return fail("lost_confidence must be in [0, 1)");
   if (!(start_confidence >= 0.0 && start_confidence < 1.0)) return fail("start_confidence must be in [0, 1)");
   if (lost_after_frames < 1) return fail("lost_after_frames must be >= 1");
@@ -200,6 +203,8 @@ bool LipTracker::Start(const cv::Mat& bgr, bool* plausible) {
   hints_.rest_half_width_px = best.next.half_width_px;
   hints_.tip_reach_px = best.tip_reach_px;
   reach_frames_ = best.tip_reach_px ? 1 : 0;
+  hints_.lower_edge_px = best.lower_edge_px;
+  lower_edge_frames_ = best.lower_edge_px ? 1 : 0;
   last_observation_ = {true, best.lips, best.measures, best.confidence};
   return true;
 }
@@ -283,6 +288,14 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
     return seen;
   }
   last_ = fit.next;
+  // Every frame tracked reads the lower lip's chroma edge afresh (the read checks itself):
+  // on GRID's lwbsza no frame is confident enough to teach colours until frame 31.
+  if (fit.lower_edge_px) {
+    const double rate = std::max(options_.lower_edge_adaptation, 1.0 / (lower_edge_frames_ + 1));
+    if (!hints_.lower_edge_px) hints_.lower_edge_px = fit.lower_edge_px;
+    *hints_.lower_edge_px += rate * (*fit.lower_edge_px - *hints_.lower_edge_px);
+    ++lower_edge_frames_;
+  }
   if (fit.confidence >= options_.adapt_confidence) {
     hints_.rest_half_width_px = std::max(hints_.rest_half_width_px, fit.next.half_width_px);
     if (fit.tip_reach_px) {

@@ -50,6 +50,13 @@ struct TrackerOptions {
   // after a "u"). Past mouths 130 px wide the share of each frame's own rises, to 1 from
   // 200 px, as the lips' shape there outweighs the blur (see lip_tracker.cpp).
   double tip_reach_adaptation = 0.05;
+  // Share of each tracked frame's lower-lip chroma edge (FitResult::lower_edge_px) blended
+  // into the one the reported lower is moved by (FitHints::lower_edge_px), after a running
+  // mean over the first frames as above. The shadow
+  // under a lower lip belongs to the light and the face; the chroma edge, read on half
+  // the rows (4:2:0), is too coarse to follow frame by frame (on GRID's lwbsza the lower's
+  // correlation with the landmark net fell from 0.92 to 0.86 when each frame took its own).
+  double lower_edge_adaptation = 0.02;
   double adapt_confidence = 0.6;    // only frames at least this confident teach colours
   double start_confidence = 0.2;    // a first fit needs this to start tracking
   double lost_confidence = 0.12;    // a fit below this loses its frame (the next is fitted
@@ -102,6 +109,7 @@ class LipTracker {
   // half-width (the mouth unrounded) and the tips' reach, adapted (tip_reach_adaptation).
   FitHints hints_;
   int reach_frames_ = 0;  // confident frames whose reach has been blended in
+  int lower_edge_frames_ = 0;  // frames whose lower-lip chroma edge has been blended in
   int poor_fits_ = 0;
   bool implausible_track_ = false;  // tracking from a start shaped as no mouth is
   int implausible_searches_ = 0;  // searches since the track was lost that passed over one

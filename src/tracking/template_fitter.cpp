@@ -52,6 +52,13 @@ constexpr double kOpenGapHueDrop = 0.3;
 // with teeth in them read closed, the opening's MAE 0.514 px; 0.464 now, with the hue's
 // mass below. (At 0.03 a 40 px mouth is searched 0.5 px either way.)
 constexpr double kSeamSearchShare = 0.03;
+// The lower lip's chroma edge (see LowerLipChromaEdge) is taken where it lies above the
+// scores' edge by more than chroma's own resolution: none of it within the first distance,
+// all of it from the second, in between a share rising linearly. Chroma has half the rows of
+// luma (4:2:0), and on drawn and rendered lips, which have no shadow under them, the two
+// edges lie within 1 px (taken whole, the chroma edge of dvm render's 400 px lips at
+// 3840×2160 read 1.3 px above the truth; found again from luma near it, 0.5).
+constexpr double kChromaEdgeFromPx = 1.0, kChromaEdgeFullPx = 2.0;
 
 // The closed-lips test of Fit on what the central columns show of a thin gap.
 bool ThinGapIsOpen(const ThinGap& gap) {
@@ -582,6 +589,22 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
   // no worse, but a 40 px mouth's thin upper lip over teeth at noise 5 then collapsed onto
   // the teeth (bench_tracking's case: opening MAE 0.44 → 0.53 px, over its target).
   result.measures.width_px += unmixed_extra_px;
+  // And the lower reported reaches only to the lower lip's chroma edge where the scores'
+  // edge lies in the shadow below it (see LowerLipChromaEdge; FitHints::lower_edge_px).
+  // The template keeps the scores' edge, as it keeps their tips: fed back, the fit and the
+  // colours it teaches moved too, and pcavs_741400104's opening r over compare.py's crops
+  // fell from 0.43 to 0.23.
+  {
+    const Geometry measured = FromParams(ToParams(current, patch));
+    double rows = 0.0;
+    if (LowerLipChromaEdge(patch, measured, &rows)) {
+      const double above = -rows * patch.step * measured.cos_a;
+      const double share = std::clamp((above - kChromaEdgeFromPx) / (kChromaEdgeFullPx - kChromaEdgeFromPx), 0.0, 1.0);
+      result.lower_edge_px = -above * share;
+    }
+    const std::optional<double> lower_edge = hints.lower_edge_px ? hints.lower_edge_px : result.lower_edge_px;
+    if (lower_edge) result.measures.lower_px = std::max(kMinHeightPx, result.measures.lower_px + *lower_edge);
+  }
   result.confidence = ContoursInFrame(bgr, current) ? Confidence(patch, g) : 0.0;
   return result;
 }

@@ -60,6 +60,9 @@ struct FitHints {
   // How far to put each tip (left, right) beyond the template's own corner, instead of
   // this frame's measure of it (FitResult::tip_reach_px).
   std::optional<std::array<double, 2>> tip_reach_px;
+  // How far to move the reported lower (the outer lower midpoint's height) towards the
+  // corner line, px (≤ 0), instead of this frame's measure of it (FitResult::lower_edge_px).
+  std::optional<double> lower_edge_px;
 };
 
 struct FitResult {
@@ -73,6 +76,11 @@ struct FitResult {
   // This frame's measure of how far each tip (left, right) lies beyond the template's own
   // corner, along the corner line; empty when the tips were not measured.
   std::optional<std::array<double, 2>> tip_reach_px;
+  // This frame's measure of how far to move the reported lower up to the lower lip's chroma
+  // edge (px along the heights, ≤ 0; the shadow under a lower lip passes for lip by the
+  // scores; none of it when the two edges lie within 1 px, see template_fitter.cpp); empty
+  // when lip and skin are too alike in chroma to tell.
+  std::optional<double> lower_edge_px;
   double confidence = 0.0;  // 0..1: how clearly lips sit inside and skin outside the contours
   int energy_evaluations = 0;
 };

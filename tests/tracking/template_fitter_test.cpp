@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include <opencv2/imgproc.hpp>
 
 #include "tracking/drawn_mouth.h"
 #include "tracking/mouth_finder.h"
@@ -137,6 +140,59 @@ TEST(TemplateFitter, AThinGapOffTheSeamIsFoundByItsHue) {
   };
   for (double shift : {-3.0, 0.0, 3.0}) EXPECT_NEAR(refit(0.7, shift), 1.6, 0.5) << "seam moved " << shift << " px";
   EXPECT_GT(refit(1.2, 0.0), 0.5);
+}
+
+// A shadow under the lower lip, in GRID's lbax4n's colours (frame 60's central column: lip
+// (44, 78, 200), skin (47, 110, 202), and between them 4 px of shadow with the skin's
+// chroma but the lip's luma, about 27 grey levels below the skin): as dark as the lip, it
+// scores as lip, and the template's lower edge lies at its foot. The lower reported ends
+// where the lip's chroma does.
+TEST(TemplateFitter, TheLowerLipEndsWhereItsChromaDoesNotInTheShadowBelowIt) {
+  for (const double opening : {0.0, 8.0}) {
+    const DrawnMouth m = Mouth(60, opening);
+    DrawOptions options;
+    options.skin = {47, 110, 202};
+    options.lip = {44, 78, 200};
+    options.blur_sigma_px = 0.0;
+    options.noise_sigma = 0.0;
+    cv::RNG rng(4);
+    cv::Mat frame = DrawMouthFrame(m, options, cv::Size(144, 108), &rng);
+    // Below each column's last lip pixel, 4 px of skin made 27 grey levels darker (the
+    // skin's share of an edge pixel so, the lip's not).
+    const cv::Vec3d lip = options.lip, skin = options.skin;
+    const cv::Vec3d axis = skin - lip;
+    auto skin_share = [&](const cv::Vec3b& p) {
+      return std::clamp((cv::Vec3d(p[0], p[1], p[2]) - lip).dot(axis) / axis.dot(axis), 0.0, 1.0);
+    };
+    const int first = static_cast<int>(m.centre_x_px - 0.45 * m.width_px);
+    const int last = static_cast<int>(m.centre_x_px + 0.45 * m.width_px);
+    for (int x = first; x <= last; ++x) {
+      int edge = -1;
+      for (int y = static_cast<int>(m.centre_y_px); y < frame.rows && y < m.centre_y_px + m.lower_px + 3.0; ++y) {
+        if (skin_share(frame.at<cv::Vec3b>(y, x)) < 0.5) edge = y;
+      }
+      for (int y = edge; edge >= 0 && y <= edge + 4; ++y) {
+        cv::Vec3b& p = frame.at<cv::Vec3b>(y, x);
+        const double darker = 27.0 * skin_share(p);
+        for (int k = 0; k < 3; ++k) p[k] = cv::saturate_cast<uint8_t>(p[k] - darker);
+      }
+    }
+    cv::GaussianBlur(frame, frame, cv::Size(0, 0), 0.7);
+    cv::Mat noise(frame.size(), CV_16SC3);
+    rng.fill(noise, cv::RNG::NORMAL, 0, 2.0);
+    cv::Mat noisy;
+    frame.convertTo(noisy, CV_16SC3);
+    noisy += noise;
+    noisy.convertTo(frame, CV_8UC3);
+    const FitResult fit = FitFromScratch(frame, m);
+    // Closed, the template's edge lies at the shadow's foot (10.9 px for 7.2); opened 8 px,
+    // the lower lip drawn thicker, it keeps to the lip (12.8 for 12.4).
+    if (opening == 0.0) {
+      EXPECT_GT(fit.lips.outer_lower_px - m.lower_px, 2.5);
+    }
+    EXPECT_NEAR(fit.measures.lower_px, m.lower_px, 0.5) << "opening " << opening;
+    EXPECT_NEAR(fit.measures.opening_px, m.opening_px, 0.5) << "opening " << opening;
+  }
 }
 
 // An 80 px mouth 10 px open on a 192×144 frame (drawn with `options`), fitted from scratch,

@@ -529,6 +529,30 @@ TEST(LipTracker, AStartTurnedOnItsSideIsNotTaken) {
 
 cv::Mat MatOf(media::VideoFrame& frame) { return cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()); }
 
+// GRID's lbax4n has a shadow under its lower lip that scores as lip: the template's lower
+// edge lies at its foot, by eye 3 px and more below where the lip's colour ends (on frame
+// 60 the lip's chroma ends at 12.5 px below the corner line, the template's edge at 19.1).
+// The lower reported is moved up by the lip's chroma edge, as a mean adapted over the
+// track: by 1.7–3.1 px from frame 20 on (frame by frame, by 0 to 8.2).
+TEST(LipTracker, ReportsTheLowerLipAboveTheShadowUnderIt) {
+  const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "grid" / "lbax4n.mpg";
+  if (!fs::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
+  auto source = media::OpenFrameSource(clip.string(), {});
+  LipTracker tracker{TrackerOptions{}};
+  media::VideoFrame frame;
+  double least = 1e9, most = -1e9;
+  for (int k = 0; source->Next(&frame); ++k) {
+    const MouthObservation seen = tracker.Track(MatOf(frame));
+    ASSERT_TRUE(seen.ok) << "frame " << k;
+    if (k < 20) continue;
+    const double up = seen.lips.outer_lower_px - seen.measures.lower_px;
+    least = std::min(least, up);
+    most = std::max(most, up);
+  }
+  EXPECT_GT(least, 1.0);
+  EXPECT_LT(most - least, 2.0);
+}
+
 // On pcavs_741400104 cut 6 px narrower and shorter (at 2, 0; compare.py's second crop,
 // here in memory) every start candidate fits the dark gap between the pale lips as the
 // lips, and so do lips drawn around that gap (LipTracker::Start). By default that frame is
