@@ -55,8 +55,9 @@ namespace dvm::pipeline {
 // 5: starts shaped as no mouth passed over, thin gaps read off the seam. 6: fits scored
 // wherever their contours lie in the frame, frames without a mouth lost while the track
 // goes on, lips drawn around a gap taken for them. 7: starts without a lower lip passed
-// over, and starts shaped as no mouth passed over for a few searches.
-inline constexpr const char* kMeasureVersion = "dvm-measure/7";
+// over, and starts shaped as no mouth passed over for a few searches. 8: the lower lip's
+// edge from chroma where the shadow under it passed for lip.
+inline constexpr const char* kMeasureVersion = "dvm-measure/8";
 
 struct MeasureOptions {
   audio::SegmenterOptions segmenter;
