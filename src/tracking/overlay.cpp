@@ -23,7 +23,7 @@ void Polyline(const LipTemplate& lips, Contour contour, const cv::Scalar& colour
 
 }  // namespace
 
-void DrawTemplate(const LipTemplate& lips, bool ok, cv::Mat* bgr) {
+void DrawTemplate(const LipTemplate& lips, bool ok, cv::Mat* bgr, const MouthMeasures* measures) {
   if (!(lips.half_width_px > 0.0)) return;
   if (!ok) {
     const PointPx a = LocalToImage(lips, -lips.half_width_px, -lips.outer_upper_px);
@@ -43,6 +43,13 @@ void DrawTemplate(const LipTemplate& lips, bool ok, cv::Mat* bgr) {
   for (double side : {-1.0, 1.0}) {
     cv::circle(*bgr, Fixed(LocalToImage(lips, side * lips.half_width_px, 0.0)), 2 << kShift,
                cv::Scalar(255, 0, 255), 1, cv::LINE_AA, kShift);
+  }
+  constexpr double kTickHalfShare = 0.15;  // of the half-width, either side of the middle
+  if (measures != nullptr && measures->lower_px < lips.outer_lower_px - 0.25) {
+    const double reach = kTickHalfShare * lips.half_width_px;
+    cv::line(*bgr, Fixed(LocalToImage(lips, -reach, measures->lower_px)),
+             Fixed(LocalToImage(lips, reach, measures->lower_px)), cv::Scalar(255, 255, 255), 1, cv::LINE_AA,
+             kShift);
   }
 }
 

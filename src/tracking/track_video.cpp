@@ -89,7 +89,7 @@ class OverlayStream {
     const cv::Mat source(frame.height, frame.width, CV_8UC3, const_cast<uint8_t*>(frame.pixels.data()));
     cv::Mat canvas(canvas_.height, canvas_.width, CV_8UC3, canvas_.pixels.data());
     source(cv::Rect(0, 0, canvas_.width, canvas_.height)).copyTo(canvas);
-    DrawTemplate(seen.lips, seen.ok, &canvas);
+    DrawTemplate(seen.lips, seen.ok, &canvas, &seen.measures);
     writer_->Write(canvas_);
   }
 
