@@ -52,10 +52,11 @@ struct TrackerOptions {
   double tip_reach_adaptation = 0.05;
   // Share of each tracked frame's lower-lip chroma edge (FitResult::lower_edge_px) blended
   // into the one the reported lower is moved by (FitHints::lower_edge_px), after a running
-  // mean over the first frames as above. The shadow
-  // under a lower lip belongs to the light and the face; the chroma edge, read on half
-  // the rows (4:2:0), is too coarse to follow frame by frame (on GRID's lwbsza the lower's
-  // correlation with the landmark net fell from 0.92 to 0.86 when each frame took its own).
+  // mean over the first frames as above. The shadow under a lower lip belongs to the light
+  // and the face; the chroma edge, read on half the rows (4:2:0), is too coarse to follow
+  // frame by frame (on GRID's lwbsza the lower's correlation with the landmark net fell
+  // from 0.92 to 0.86 when each frame took its own; at 0.05 or 0.3 instead of 0.02 the
+  // GRID mean went 0.886 → 0.882 or 0.857).
   double lower_edge_adaptation = 0.02;
   double adapt_confidence = 0.6;    // only frames at least this confident teach colours
   double start_confidence = 0.2;    // a first fit needs this to start tracking

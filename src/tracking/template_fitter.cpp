@@ -56,8 +56,9 @@ constexpr double kSeamSearchShare = 0.03;
 // scores' edge by more than chroma's own resolution: none of it within the first distance,
 // all of it from the second, in between a share rising linearly. Chroma has half the rows of
 // luma (4:2:0), and on drawn and rendered lips, which have no shadow under them, the two
-// edges lie within 1 px (taken whole, the chroma edge of dvm render's 400 px lips at
-// 3840×2160 read 1.3 px above the truth; found again from luma near it, 0.5).
+// edges lie within 1 px. (Taken whole, the chroma crossing alone read dvm render's 400 px
+// lips at 3840×2160 1.3 px high, the lower's MAE 0.37 → 1.33 px; found again from luma
+// and taken beyond this slack, 0.45.)
 constexpr double kChromaEdgeFromPx = 1.0, kChromaEdgeFullPx = 2.0;
 
 // The closed-lips test of Fit on what the central columns show of a thin gap.
