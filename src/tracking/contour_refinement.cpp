@@ -215,10 +215,7 @@ double LumaEdgeNear(const Patch& patch, const std::vector<int>& columns, const s
                     double edge) {
   constexpr double kLumaReachPx = 1.5, kHalfStepPx = 1.25, kSpacing = 0.125;
   constexpr double kMinLumaStep = 8.0;  // grey levels across the step
-  auto luma = [&](double t) {
-    const cv::Vec3d c = ProfileColour(patch, columns, rows, t);
-    return 0.114 * c[0] + 0.587 * c[1] + 0.299 * c[2];
-  };
+  auto luma = [&](double t) { return Luma(ProfileColour(patch, columns, rows, t)); };
   double steepest = 0.0, at = edge;
   for (double t = edge - kLumaReachPx; t <= edge + kLumaReachPx + 1e-9; t += kSpacing) {
     const double step = std::abs(luma(t + 0.5) - luma(t - 0.5));
@@ -260,7 +257,7 @@ bool LowerLipChromaEdge(const Patch& patch, const Geometry& g, double* rows_shif
   constexpr double kSpacing = 0.125;  // px between profile samples
   auto chroma = [&](double t) {
     const cv::Vec3d c = ProfileColour(patch, columns, rows, t);
-    const double y = 0.114 * c[0] + 0.587 * c[1] + 0.299 * c[2];
+    const double y = Luma(c);
     return cv::Vec2d(c[2] - y, c[0] - y);
   };
   const double lip_px = g.lower - g.inner_lower;

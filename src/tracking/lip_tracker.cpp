@@ -110,6 +110,10 @@ double ReachAdaptation(double adaptation, double half_width_px) {
   return adaptation + (1.0 - adaptation) * share;
 }
 
+// The share of a frame's measure blended into a mean adapted at `adaptation` once `frames`
+// frames are in it: a running mean over the first frames, then an exponential one.
+double BlendRate(double adaptation, int frames) { return std::max(adaptation, 1.0 / (frames + 1)); }
+
 }  // namespace
 
 bool TrackerOptions::IsValid(std::string* why) const {
@@ -291,7 +295,7 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
   // Every frame tracked reads the lower lip's chroma edge afresh (the read checks itself):
   // on GRID's lwbsza no frame is confident enough to teach colours until frame 31.
   if (fit.lower_edge_px) {
-    const double rate = std::max(options_.lower_edge_adaptation, 1.0 / (lower_edge_frames_ + 1));
+    const double rate = BlendRate(options_.lower_edge_adaptation, lower_edge_frames_);
     if (!hints_.lower_edge_px) hints_.lower_edge_px = fit.lower_edge_px;
     *hints_.lower_edge_px += rate * (*fit.lower_edge_px - *hints_.lower_edge_px);
     ++lower_edge_frames_;
@@ -299,8 +303,7 @@ MouthObservation LipTracker::Track(const cv::Mat& bgr) {
   if (fit.confidence >= options_.adapt_confidence) {
     hints_.rest_half_width_px = std::max(hints_.rest_half_width_px, fit.next.half_width_px);
     if (fit.tip_reach_px) {
-      // A running mean over the first frames, then an exponential one.
-      const double rate = std::max(reach_adaptation, 1.0 / (reach_frames_ + 1));
+      const double rate = BlendRate(reach_adaptation, reach_frames_);
       if (!hints_.tip_reach_px) hints_.tip_reach_px = fit.tip_reach_px;
       for (int side = 0; side < 2; ++side) {
         (*hints_.tip_reach_px)[side] += rate * ((*fit.tip_reach_px)[side] - (*hints_.tip_reach_px)[side]);
