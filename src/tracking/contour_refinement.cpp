@@ -660,15 +660,22 @@ CornerTip RefineCorner(const Patch& patch, const Geometry& g, double side) {
     mass_mean /= static_cast<double>(n);
     std::vector<double> model(n);
     auto energy = [&](const Params& p) {
+      // Tap by tap over all columns (each column's sum in the same order as column by
+      // column), so that the compiler vectorises the columns.
+      const double tip = p[kTip], sigma = p[kSigma], round = p[kRound], bend = p[kBend];
+      std::fill(model.begin(), model.end(), 0.0);
+      double* m = model.data();
+      const double* d_in = d0.data();
+      for (int t = 0; t < kTaps; ++t) {
+        const double spread = tap_z[t] * sigma, w = tap_w[t];
+        for (size_t k = 0; k < n; ++k) {
+          const double d = std::max(0.0, d_in[k] + tip + spread);
+          m[k] += w * ((1.0 - round) * d * (1.0 - bend * d / reach) + round * std::sqrt(d * reach));
+        }
+      }
       double model_mean = 0.0;
       for (size_t k = 0; k < n; ++k) {
-        double value = 0.0;
-        for (int t = 0; t < kTaps; ++t) {
-          const double d = std::max(0.0, d0[k] + p[kTip] + tap_z[t] * p[kSigma]);
-          value += tap_w[t] * ((1.0 - p[kRound]) * d * (1.0 - p[kBend] * d / reach) +
-                               p[kRound] * std::sqrt(d * reach));
-        }
-        model[k] = value / tap_sum;
+        model[k] /= tap_sum;
         model_mean += model[k];
       }
       model_mean /= static_cast<double>(n);

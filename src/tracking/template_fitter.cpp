@@ -115,12 +115,50 @@ double MeanGapLuma(const Patch& patch, const Geometry& g) {
   return count > 0 ? sum / count : 0.0;
 }
 
+// One outer contour over the patch columns, kept from the last call: its rows, and at each
+// the lip score's prefix integral and slope that Outer's bands take. The coordinate search
+// moves one coordinate at a time, and 5 of the 11 outer ones move one lip only (its
+// midpoint and shape terms), so Outer often asks for a curve it has just had.
+class OuterCurve {
+ public:
+  OuterCurve(Curve curve, size_t cols) : curve_(curve), local_u_(cols), prefix_(cols), slope_(cols), rows_(cols) {}
+
+  // The curve over columns first..last, and (with_local_u) the local u' of each.
+  void Update(const Geometry& g, const Patch& patch, int first, int last, bool with_local_u) {
+    const bool upper = curve_ == Curve::kUpper;
+    const Key key = {static_cast<double>(first), static_cast<double>(last), with_local_u ? 1.0 : 0.0,
+                     g.du, g.dv, g.cos_a, g.sin_a, g.half, upper ? g.upper : g.lower,
+                     upper ? g.upper_q : g.lower_q, upper ? g.bow : 0.0, g.blunt, g.skew};
+    if (filled_ && key == key_) return;
+    ColumnRows(g, curve_, patch, first, last, rows_.data(), with_local_u ? local_u_.data() : nullptr);
+    for (int i = first; i <= last; ++i) {
+      const size_t c = static_cast<size_t>(i - first);
+      prefix_[c] = detail::Prefix(patch.s, patch.ps, patch.rows, i, rows_[c]);
+      slope_[c] = detail::Sample(patch.ds, patch.rows, i, rows_[c]);
+    }
+    key_ = key;
+    filled_ = true;
+  }
+  double LocalU(size_t c) const { return local_u_[c]; }
+  double Prefix(size_t c) const { return prefix_[c]; }  // of patch.s at the curve
+  double Slope(size_t c) const { return slope_[c]; }    // patch.ds at the curve
+
+ private:
+  // Everything ColumnRows reads of the geometry for this curve (TermsOf), and the columns.
+  using Key = std::array<double, 13>;
+  Curve curve_;
+  Key key_{};
+  bool filled_ = false;
+  std::vector<double> local_u_, prefix_, slope_, rows_;
+};
+
 class Energy {
  public:
   Energy(const Patch& patch, const FitOptions& options, const Params* prior, double half_width)
       : patch_(patch), options_(options), prior_(prior),
         rows_a_(static_cast<size_t>(patch.cols)), rows_b_(static_cast<size_t>(patch.cols)),
-        local_u_(static_cast<size_t>(patch.cols)) {
+        local_u_(static_cast<size_t>(patch.cols)), upper_(Curve::kUpper, static_cast<size_t>(patch.cols)),
+        lower_(Curve::kLower, static_cast<size_t>(patch.cols)) {
     const double position = 1.0 + 0.1 * half_width;
     sigma_ = {position, position, position, position, position, position,
               0.2, 0.2, 0.3, 0.2, 0.1,
@@ -139,13 +177,16 @@ class Energy {
     const int first = std::max(0, static_cast<int>(std::floor(std::min(x[kLeftU], x[kRightU]) / step + patch_.ci)) - 1);
     const int last = std::min(patch_.cols - 1, static_cast<int>(std::ceil(std::max(x[kLeftU], x[kRightU]) / step + patch_.ci)) + 1);
     if (last < first) return total - Prior(x, 0, kInnerMid);
-    ColumnRows(g, Curve::kUpper, patch_, first, last, rows_a_.data(), local_u_.data());
-    ColumnRows(g, Curve::kLower, patch_, first, last, rows_b_.data(), nullptr);
+    upper_.Update(g, patch_, first, last, true);
+    lower_.Update(g, patch_, first, last, false);
     for (int i = first; i <= last; ++i) {
       const size_t c = static_cast<size_t>(i - first);
-      const double coverage = std::clamp((g.half - std::abs(local_u_[c])) / step + 0.5, 0.0, 1.0);
+      const double coverage = std::clamp((g.half - std::abs(upper_.LocalU(c))) / step + 0.5, 0.0, 1.0);
       if (coverage <= 0.0) continue;
-      total += coverage * Band(patch_.s, patch_.ps, patch_.ds, i, rows_a_[c], rows_b_[c], edge);
+      // Band() of the lip score between the two curves, from what they keep.
+      const double region = lower_.Prefix(c) - upper_.Prefix(c);
+      const double edges = upper_.Slope(c) - lower_.Slope(c);
+      total += coverage * (step * (region * step + edge * edges));
     }
     return total - Prior(x, 0, kInnerMid);
   }
@@ -223,6 +264,7 @@ class Energy {
   std::vector<double> top_, bottom_;
   // Scratch for the curves' crossings with the columns (the energies are const, and hot).
   mutable std::vector<double> rows_a_, rows_b_, local_u_;
+  mutable OuterCurve upper_, lower_;  // Outer's
 };
 
 // The brightest row's mean brightness over the central columns between `top` and `reach`

@@ -33,13 +33,34 @@ ShapeTerms TermsOf(const Geometry& g, Curve curve) {
   return {};
 }
 
+// kBlunt and kBow say whether the bluntness and the bow are used: the inner curves have
+// neither and the lower lip no bow, and leaving out a term that is 0 (its square root, its
+// division) gives the same value, bit for bit, in fewer cycles.
+template <bool kBlunt, bool kBow>
 inline double ShapeV(const ShapeTerms& k, double u) {
   constexpr double kBowSigma2 = 0.3 * 0.3;  // as OuterShape's
   const double xi = u * k.inv_half;
   const double xi2 = xi * xi;
   const double plain = std::max(0.0, 1.0 - xi2);
-  const double base = (1.0 - k.blunt) * plain + k.blunt * std::sqrt(plain);
-  return k.height * base * (1.0 - k.quartic4 * xi2 + k.bow * xi2 / (xi2 + kBowSigma2)) * (1.0 + k.skew * xi);
+  const double base = kBlunt ? (1.0 - k.blunt) * plain + k.blunt * std::sqrt(plain) : plain;
+  const double shape = kBow ? 1.0 - k.quartic4 * xi2 + k.bow * xi2 / (xi2 + kBowSigma2) : 1.0 - k.quartic4 * xi2;
+  return k.height * base * shape * (1.0 + k.skew * xi);
+}
+
+// ColumnRows' loop, for one choice of the terms ShapeV leaves out. Everything it reads is
+// copied out first: `rows` might alias it otherwise, and the compiler would reload it on
+// every column instead of vectorising.
+template <bool kBlunt, bool kBow>
+void CurveRows(const ShapeTerms& k, const Geometry& g, const Patch& patch, int first, int n, double* rows) {
+  const double inv_cos = 1.0 / g.cos_a, inv_step = 1.0 / patch.step;
+  const double sin_a = g.sin_a, cos_a = g.cos_a, dv = g.dv, cj = patch.cj;
+  const double step = patch.step, ci = patch.ci, du = g.du;
+  for (int c = 0; c < n; ++c) {
+    const double u = (first + c - ci) * step - du;  // patch.U(first + c) - g.du
+    const double u0 = u * inv_cos;
+    const double u1 = (u + ShapeV<kBlunt, kBow>(k, u0) * sin_a) * inv_cos;
+    rows[c] = (dv + u1 * sin_a + ShapeV<kBlunt, kBow>(k, u1) * cos_a) * inv_step + cj;
+  }
 }
 
 }  // namespace
@@ -47,16 +68,20 @@ inline double ShapeV(const ShapeTerms& k, double u) {
 void ColumnRows(const Geometry& g, Curve curve, const Patch& patch, int first, int last,
                 double* rows, double* local_u) {
   const ShapeTerms k = TermsOf(g, curve);
-  const double inv_cos = 1.0 / g.cos_a, inv_step = 1.0 / patch.step;
   const int n = last - first + 1;
-  for (int c = 0; c < n; ++c) {
-    const double u = patch.U(first + c) - g.du;
-    const double u0 = u * inv_cos;
-    const double u1 = (u + ShapeV(k, u0) * g.sin_a) * inv_cos;
-    rows[c] = (g.dv + u1 * g.sin_a + ShapeV(k, u1) * g.cos_a) * inv_step + patch.cj;
+  const bool blunt = k.blunt != 0.0, bow = k.bow != 0.0;
+  if (blunt && bow) {
+    CurveRows<true, true>(k, g, patch, first, n, rows);
+  } else if (blunt) {
+    CurveRows<true, false>(k, g, patch, first, n, rows);
+  } else if (bow) {
+    CurveRows<false, true>(k, g, patch, first, n, rows);
+  } else {
+    CurveRows<false, false>(k, g, patch, first, n, rows);
   }
   if (local_u != nullptr) {
-    for (int c = 0; c < n; ++c) local_u[c] = (patch.U(first + c) - g.du) * inv_cos;
+    const double inv_cos = 1.0 / g.cos_a, step = patch.step, ci = patch.ci, du = g.du;
+    for (int c = 0; c < n; ++c) local_u[c] = ((first + c - ci) * step - du) * inv_cos;
   }
 }
 
