@@ -15,6 +15,10 @@ namespace {
 // to seed the mouth blob, and this share of it to join a grown one (see FindMouth).
 constexpr float kWeakLipShare = 0.25f;
 
+// A frame in which the cascade finds no face is searched again padded on every side by
+// 1/kFacePadShare of its larger dimension (see FindFace).
+constexpr int kFacePadShare = 10;
+
 cv::Mat PseudoHue(const cv::Mat& bgr) {
   cv::Mat hue(bgr.size(), CV_32F);
   for (int y = 0; y < bgr.rows; ++y) {
@@ -75,7 +79,26 @@ std::optional<cv::Rect> MouthFinder::FindFace(const cv::Mat& gray) {
   std::vector<cv::Rect> faces;
   const int smallest = std::max(24, std::min(gray.cols, gray.rows) / 6);
   cascade_.detectMultiScale(gray, faces, 1.1, 4, 0, cv::Size(smallest, smallest));
-  if (faces.empty()) return std::nullopt;
+  if (faces.empty()) {
+    // A close-up's face runs off the frame (the forehead cut by the top edge, the chin by
+    // the bottom), and the cascade's windows must hold the whole face: on a 1920×1080
+    // `dvm render` of the photo face with a 300 px mouth it found the face on 6 of the
+    // first 16 frames. With the frame's edges replicated outwards by a tenth of its size
+    // it found it on all 16. Only a face whose mouth region lies mostly in the frame counts.
+    const int pad = std::max(gray.cols, gray.rows) / kFacePadShare;
+    cv::Mat padded;
+    cv::copyMakeBorder(gray, padded, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+    std::vector<cv::Rect> found;
+    cascade_.detectMultiScale(padded, found, 1.1, 4, 0, cv::Size(smallest, smallest));
+    for (cv::Rect face : found) {
+      face.x -= pad;
+      face.y -= pad;
+      const cv::Rect mouth = MouthRegion(face, gray.size());
+      const double wanted = (face.width * 3 / 5) * static_cast<double>(face.height * 9 / 25);
+      if (wanted > 0.0 && mouth.area() >= 0.5 * wanted) faces.push_back(face);
+    }
+    if (faces.empty()) return std::nullopt;
+  }
   return *std::max_element(faces.begin(), faces.end(),
                            [](const cv::Rect& a, const cv::Rect& b) { return a.area() < b.area(); });
 }

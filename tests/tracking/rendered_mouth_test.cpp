@@ -304,6 +304,36 @@ TEST(RenderedMouth, LargeMouthsWidthFollowsASpreadAfterARounding) {
 // too large (the learned "u" upper was 0.036 MW0 off). Halfway between the ½-cover
 // crossings, it is within 0.27 px on each. (The lower edge of "o" itself reads 0.5 px out
 // either way.)
+// A close-up's face runs off the frame (here its forehead, above the top edge), and the
+// cascade's windows must hold the whole face: on the photo face at 640×360 with a 100 px
+// mouth and head motion it found no face on 9 of these 16 frames (0–4 among them), and
+// `dvm track` on such a render began its track on frame 15. (At 1920×1080 with a 300 px
+// mouth the frames held until then passed the 64 MB of TrackVideoOptions::hold_bytes, and
+// the first 5 stayed lost.) FindFace tries a frame again with its edges replicated outwards.
+TEST_F(RenderedPhotoFace, FindsTheFaceOfACloseUpThatRunsOffTheFrame) {
+  render::SceneOptions scene;
+  scene.face_path = render::kSampleFacePhoto;
+  scene.mouth_width_px = 100.0;
+  scene.width_px = 640;
+  scene.height_px = 360;
+  scene.motion = true;
+  render::FaceScene face(scene);
+  MouthFinder finder;
+  for (int k = 0; k < 16; ++k) {
+    media::VideoFrame frame;
+    const render::FrameTruth truth = face.Render(40.0 * k, {1.0, 0.0, 0.13, 0.15}, &frame);
+    cv::Mat gray;
+    cv::cvtColor(Image(frame), gray, cv::COLOR_BGR2GRAY);
+    const std::optional<cv::Rect> found = finder.FindFace(gray);
+    ASSERT_TRUE(found) << "frame " << k;
+    const cv::Rect mouth = MouthFinder::MouthRegion(*found, gray.size());
+    EXPECT_TRUE(mouth.contains(cv::Point(static_cast<int>(truth.pose.centre_x_px),
+                                         static_cast<int>(truth.pose.centre_y_px))))
+        << "frame " << k << ": mouth region " << mouth << ", mouth at (" << truth.pose.centre_x_px << ", "
+        << truth.pose.centre_y_px << ")";
+  }
+}
+
 TEST_F(RenderedPhotoFace, CornerLineSplitsTheLipsOnThePhotoFace) {
   constexpr double kMw0 = 60.0;
   struct Vowel {
