@@ -19,6 +19,13 @@ constexpr float kWeakLipShare = 0.25f;
 // 1/kFacePadShare of its larger dimension (see FindFace).
 constexpr int kFacePadShare = 10;
 
+// MouthRegion before it is cut to the frame.
+cv::Rect WholeMouthRegion(const cv::Rect& face) {
+  // The Haar box runs from the brows to about the chin: the mouth sits at 0.75–0.9 of its
+  // height, below the nostrils (0.6–0.65), within the middle 60 %.
+  return {face.x + face.width / 5, face.y + face.height * 17 / 25, face.width * 3 / 5, face.height * 9 / 25};
+}
+
 cv::Mat PseudoHue(const cv::Mat& bgr) {
   cv::Mat hue(bgr.size(), CV_32F);
   for (int y = 0; y < bgr.rows; ++y) {
@@ -93,9 +100,8 @@ std::optional<cv::Rect> MouthFinder::FindFace(const cv::Mat& gray) {
     for (cv::Rect face : found) {
       face.x -= pad;
       face.y -= pad;
-      const cv::Rect mouth = MouthRegion(face, gray.size());
-      const double wanted = (face.width * 3 / 5) * static_cast<double>(face.height * 9 / 25);
-      if (wanted > 0.0 && mouth.area() >= 0.5 * wanted) faces.push_back(face);
+      const cv::Rect whole = WholeMouthRegion(face);
+      if (!whole.empty() && MouthRegion(face, gray.size()).area() >= 0.5 * whole.area()) faces.push_back(face);
     }
     if (faces.empty()) return std::nullopt;
   }
@@ -104,11 +110,7 @@ std::optional<cv::Rect> MouthFinder::FindFace(const cv::Mat& gray) {
 }
 
 cv::Rect MouthFinder::MouthRegion(const cv::Rect& face, const cv::Size& frame) {
-  // The Haar box runs from the brows to about the chin: the mouth sits at 0.75–0.9 of its
-  // height, below the nostrils (0.6–0.65), within the middle 60 %.
-  const cv::Rect region(face.x + face.width / 5, face.y + face.height * 17 / 25,
-                        face.width * 3 / 5, face.height * 9 / 25);
-  return region & cv::Rect(0, 0, frame.width, frame.height);
+  return WholeMouthRegion(face) & cv::Rect(0, 0, frame.width, frame.height);
 }
 
 std::optional<MouthStart> MouthFinder::FindMouth(const cv::Mat& bgr, const cv::Rect& wanted, bool grow) {
