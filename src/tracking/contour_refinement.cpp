@@ -146,7 +146,7 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
   double shift = 0.0;
   {
     constexpr double kHalfWindowPx = 1.25;  // a blurred step's width, not a ramp's
-    constexpr double kUpperStepShare = 0.4;
+    constexpr double kStrongStepShare = 0.4;
     constexpr double kScanPx = 0.25;
     constexpr double kOwnStepDip = 0.3;
     auto contrast = [&](double e) {
@@ -160,7 +160,7 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
       cs.push_back(contrast(-inward * k));
     }
     const double strongest = cs.empty() ? 0.0 : *std::max_element(cs.begin(), cs.end());
-    const double least = std::max(kMinContrast, curve == Curve::kInnerUpper ? kUpperStepShare * strongest : 0.0);
+    const double least = std::max(kMinContrast, curve == Curve::kInnerUpper ? kStrongStepShare * strongest : 0.0);
     // A local maximum within the scan: rising to it and falling after (a step just beyond
     // the scan's lip-side end, the blurred outer edge, only falls). And a step of its own:
     // before the contrast climbs above it again it must fall by kOwnStepDip of itself
@@ -172,8 +172,18 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
       }
       return true;
     };
+    // Below the gap a step weaker than kStrongStepShare of the strongest counts only where
+    // it darkens towards the gap, as a tongue's does: a lower lip lit on its upper part
+    // (GRID's lbax4n, frame 39) has a step of its own, a third of the gap's, where the lit
+    // part meets the rest, and brighter towards the gap.
+    auto darker_inward = [&](double k) {
+      const double e = -inward * k;
+      return Luma(ProfileColour(patch, columns, rows, e + inward * kHalfWindowPx)) <
+             Luma(ProfileColour(patch, columns, rows, e - inward * kHalfWindowPx));
+    };
     for (size_t n = 2; n < cs.size(); ++n) {
-      if (cs[n - 1] >= least && cs[n] < cs[n - 1] && cs[n - 1] > cs[n - 2] && own_step(n - 1)) {
+      if (cs[n - 1] >= least && cs[n] < cs[n - 1] && cs[n - 1] > cs[n - 2] && own_step(n - 1) &&
+          (cs[n - 1] >= kStrongStepShare * strongest || darker_inward(ks[n - 1]))) {
         shift = -inward * ks[n - 1];
         break;
       }

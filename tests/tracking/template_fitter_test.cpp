@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -193,6 +194,51 @@ TEST(TemplateFitter, TheLowerLipEndsWhereItsChromaDoesNotInTheShadowBelowIt) {
     EXPECT_NEAR(fit.measures.lower_px, m.lower_px, 0.5) << "opening " << opening;
     EXPECT_NEAR(fit.measures.opening_px, m.opening_px, 0.5) << "opening " << opening;
   }
+}
+
+// A lower lip lit on its upper part, in GRID's lbax4n's colours (frame 39's central column:
+// the lip (44, 78, 200), its lit part about 25 grey levels brighter, then the gap): where
+// the lit part meets the rest there is a step of its own, weaker than the gap's and
+// brighter towards it. Taken for the gap's lower edge, it opened the mouth by the lit
+// part's thickness (frames 37–42 read 12–16 px for the landmarks' 5–10).
+TEST(TemplateFitter, AGapEndsAtTheLowerLipNotAtTheLitPartWithinIt) {
+  DrawnMouth m = Mouth(60, 8.0);
+  m.lower_px = 16.0;  // lbax4n's lower lip is 11 px thick below a gap of 8
+  DrawOptions options;
+  options.skin = {47, 113, 204};
+  options.lip = {44, 78, 200};
+  options.blur_sigma_px = 0.0;
+  options.noise_sigma = 0.0;
+  cv::RNG rng(6);
+  cv::Mat frame = DrawMouthFrame(m, options, cv::Size(144, 108), &rng);
+  // In each column the upper 45 % of the lower lip's run of lip pixels, made brighter.
+  const cv::Vec3d lip = options.lip, lit(20, 30, 25);
+  const int first = static_cast<int>(m.centre_x_px - 0.4 * m.width_px);
+  const int last = static_cast<int>(m.centre_x_px + 0.4 * m.width_px);
+  const double tilt = std::tan(m.angle_rad);
+  for (int x = first; x <= last; ++x) {
+    const int line = static_cast<int>(std::lround(m.centre_y_px + (x - m.centre_x_px) * tilt));
+    std::vector<int> run;
+    for (int y = line; y < frame.rows && y < line + m.lower_px + 2.0; ++y) {
+      const cv::Vec3b p = frame.at<cv::Vec3b>(y, x);
+      const cv::Vec3d d = cv::Vec3d(p[0], p[1], p[2]) - lip;
+      if (std::sqrt(d.dot(d)) < 30.0) run.push_back(y);
+    }
+    for (size_t k = 0; k < run.size() * 45 / 100; ++k) {
+      cv::Vec3b& p = frame.at<cv::Vec3b>(run[k], x);
+      for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<uint8_t>(p[c] + lit[c]);
+    }
+  }
+  cv::GaussianBlur(frame, frame, cv::Size(0, 0), 0.7);
+  cv::Mat noise(frame.size(), CV_16SC3);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 2.0);
+  cv::Mat noisy;
+  frame.convertTo(noisy, CV_16SC3);
+  noisy += noise;
+  noisy.convertTo(frame, CV_8UC3);
+  const FitResult fit = FitFromScratch(frame, m);
+  EXPECT_NEAR(fit.measures.opening_px, m.opening_px, 0.7);
+  EXPECT_NEAR(fit.lips.inner_lower_px, m.opening_px - m.inner_upper_px, 0.7);
 }
 
 // An 80 px mouth 10 px open on a 192×144 frame (drawn with `options`), fitted from scratch,
