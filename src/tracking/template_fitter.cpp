@@ -44,7 +44,7 @@ constexpr double kNarrowGapShare = 0.12;
 constexpr double kOpenGapPeak = 0.62;
 constexpr double kKeptHuePeak = 0.70;
 constexpr double kKeptHueDrop = 0.1;
-constexpr double kOpenGapHueDrop = 0.3;
+constexpr double kOpenGapHueDrop = 0.2;
 
 // The closed-lips test of Fit reads the gap up to this share of the half-width from the
 // template's seam (and at most half of either lip's thickness), where the lips' redness
@@ -599,7 +599,10 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     // or show a colour that is not the lips': shading dims a lip but keeps its hue (the
     // seams of closed rendered and drawn lips lose at most 0.13 of their redness), while
     // teeth under the upper lip's shadow, about as bright as lip and so far short of half
-    // the contrast in a 2.5 px gap, lose 0.35–0.7 of it. A seam that keeps the lips' hue
+    // the contrast in a 2.5 px gap, lose 0.35–0.7 of it, and GRID's lwbsza's grey teeth
+    // in a 4–6 px gap between its 30 px lips 0.28 (kOpenGapHueDrop was 0.3, and those
+    // frames read closed; at 0.2 compare.py's GRID opening r over its crops went 0.857 →
+    // 0.865, lwbsza 0.790 → 0.812, brbk7n 0.824 → 0.859). A seam that keeps the lips' hue
     // may still reach 0.69 (the photo render's, under its light), so a gap that keeps it
     // must be deeper: a dark gap without teeth reaches 0.7 once about 2σ wide.
     if (small < options_.closure_threshold_px || !ThinGapIsOpen(gap)) small = 0.0;
