@@ -22,7 +22,8 @@ frames of each clip where `opening` disagrees most), --overlays (keep dvm-track'
 videos in the work dir; `draw.py CLIP FRAME OUT.png --work DIR` then draws a frame three ways),
 --crops N (also track each clip cut 6 px smaller N ways, up to 8, and print the opening r's
 spread: a crop moves the face box and so the tracker's start, and on the faces clips one
-start's r can be 0.7 from another's; judge a change there by the mean over the crops).
+start's r can be 0.7 from another's; judge a change there by the mean over the crops, and
+by the frames lost over them, which that r leaves out).
 The tracker is $DVM_TRACK, else /tmp/dvm-track-snapshot, else build/release/bin/dvm-track
 (or build/bin/dvm-track) of this checkout. The landmark net runs ~2.5 frames/s on the tfjs
 WASM backend on one core (`landmarks.js --backend cpu` gives the same numbers at ~0.1 frames/s).
@@ -245,12 +246,13 @@ def print_crops(clips, tracker, a):
     """Tracks each clip cropped a few ways (re-encoded, H.264 CRF 12) and prints the opening's
     and width's r against the uncropped clip's landmarks (measures that a crop does not move)."""
     print(f"\nthe clips cropped {a.crops} ways (6 px narrower and shorter, at CROPS' offsets): "
-          "opening r each, then mean and min; width r mean")
+          "opening r each, then mean and min; width r mean; frames dvm-track lost over the crops "
+          "(r is over the frames both tracked)")
     means = {"GRID": [], "faces": []}
     for clip in clips:
         name = os.path.splitext(os.path.basename(clip))[0]
         lm = read_csv(os.path.join(a.work, name + ".landmarks.csv"), list(PARAMS))
-        opening, width = [], []
+        opening, width, lost = [], [], 0
         for dx, dy in CROPS[:a.crops]:
             cropped = os.path.join(a.work, f"{name}.crop{dx}{dy}.mp4")
             if not os.path.isfile(cropped) or os.path.getmtime(cropped) < os.path.getmtime(clip):
@@ -266,10 +268,12 @@ def print_crops(clips, tracker, a):
             st = stats(read_csv(tcsv, list(PARAMS)), lm)
             opening.append(st["opening_r"])
             width.append(st["width_r"])
+            lost += st["lost_dvm"]
         mean_o = sum(opening) / len(opening)
         means["GRID" if clip.endswith(".mpg") else "faces"].append(mean_o)
         print(f"{name:<22} " + " ".join(f"{x:6.3f}" for x in opening) +
-              f" | mean {mean_o:6.3f} min {min(opening):6.3f} | width {sum(width) / len(width):6.3f}")
+              f" | mean {mean_o:6.3f} min {min(opening):6.3f} | width {sum(width) / len(width):6.3f}"
+              f" | lost {lost}")
     for group, values in means.items():
         if values:
             print(f"{'mean ' + group:<22} opening r over the crops {sum(values) / len(values):6.3f}")
