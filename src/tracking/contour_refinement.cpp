@@ -146,7 +146,8 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
   double shift = 0.0;
   {
     constexpr double kHalfWindowPx = 1.25;  // a blurred step's width, not a ramp's
-    constexpr double kStrongStepShare = 0.4;
+    constexpr double kUpperStepShare = 0.4;
+    constexpr double kLipSideScore = 0.8;  // see below
     constexpr double kScanPx = 0.25;
     constexpr double kOwnStepDip = 0.3;
     auto contrast = [&](double e) {
@@ -160,7 +161,7 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
       cs.push_back(contrast(-inward * k));
     }
     const double strongest = cs.empty() ? 0.0 : *std::max_element(cs.begin(), cs.end());
-    const double least = std::max(kMinContrast, curve == Curve::kInnerUpper ? kStrongStepShare * strongest : 0.0);
+    const double least = std::max(kMinContrast, curve == Curve::kInnerUpper ? kUpperStepShare * strongest : 0.0);
     // A local maximum within the scan: rising to it and falling after (a step just beyond
     // the scan's lip-side end, the blurred outer edge, only falls). And a step of its own:
     // before the contrast climbs above it again it must fall by kOwnStepDip of itself
@@ -172,18 +173,30 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
       }
       return true;
     };
-    // Below the gap a step weaker than kStrongStepShare of the strongest counts only where
-    // it darkens towards the gap, as a tongue's does: a lower lip lit on its upper part
-    // (GRID's lbax4n, frame 39) has a step of its own, a third of the gap's, where the lit
-    // part meets the rest, and brighter towards the gap.
+    // Below the gap a step counts only where it darkens towards the gap (the dark, or a
+    // tongue), or where what lies on its gap side is not clearly lip (teeth: their lip
+    // score is under kLipSideScore). A step that brightens towards the gap into more lip
+    // is the lower lip's own: where its lit upper part meets the darker rest (GRID's
+    // lbax4n, frame 39: a third of the gap's contrast, 6 px inside the lip), or its outer
+    // edge over the shadow below it, when the search's outer contour lies in that shadow
+    // (pcavs_741400104, frame 249: the scan began 4 px inside it, and the gap read 12.7 px
+    // for the landmark net's 2.7).
     auto darker_inward = [&](double k) {
       const double e = -inward * k;
       return Luma(ProfileColour(patch, columns, rows, e + inward * kHalfWindowPx)) <
              Luma(ProfileColour(patch, columns, rows, e - inward * kHalfWindowPx));
     };
+    auto lip_inward = [&](double k) {
+      const double e = -inward * k + inward * kHalfWindowPx;
+      double sum = 0.0;
+      for (size_t c = 0; c < columns.size(); ++c) {
+        sum += Sample(patch.s, patch.rows, columns[c], rows[c] + e / patch.step);
+      }
+      return sum / static_cast<double>(columns.size()) >= kLipSideScore;
+    };
     for (size_t n = 2; n < cs.size(); ++n) {
       if (cs[n - 1] >= least && cs[n] < cs[n - 1] && cs[n - 1] > cs[n - 2] && own_step(n - 1) &&
-          (cs[n - 1] >= kStrongStepShare * strongest || darker_inward(ks[n - 1]))) {
+          (curve == Curve::kInnerUpper || darker_inward(ks[n - 1]) || !lip_inward(ks[n - 1]))) {
         shift = -inward * ks[n - 1];
         break;
       }

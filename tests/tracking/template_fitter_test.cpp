@@ -197,22 +197,23 @@ TEST(TemplateFitter, TheLowerLipEndsWhereItsChromaDoesNotInTheShadowBelowIt) {
 }
 
 // A lower lip lit on its upper part, in GRID's lbax4n's colours (frame 39's central column:
-// the lip (44, 78, 200), its lit part about 25 grey levels brighter, then the gap): where
-// the lit part meets the rest there is a step of its own, weaker than the gap's and
-// brighter towards it. Taken for the gap's lower edge, it opened the mouth by the lit
-// part's thickness (frames 37–42 read 12–16 px for the landmarks' 5–10).
+// the lips and the lit part (46, 78, 200), the rest of the lower lip (31, 68, 175), then
+// the gap): where the lit part meets the rest there is a step of its own, weaker than the
+// gap's and brighter towards it, into more lip. Taken for the gap's lower edge, it opened
+// the mouth by the lit part's thickness (frames 37–42 read 12–16 px for the landmarks'
+// 5–10).
 TEST(TemplateFitter, AGapEndsAtTheLowerLipNotAtTheLitPartWithinIt) {
   DrawnMouth m = Mouth(60, 8.0);
   m.lower_px = 16.0;  // lbax4n's lower lip is 11 px thick below a gap of 8
   DrawOptions options;
   options.skin = {47, 113, 204};
-  options.lip = {44, 78, 200};
+  options.lip = {46, 78, 200};
   options.blur_sigma_px = 0.0;
   options.noise_sigma = 0.0;
   cv::RNG rng(6);
   cv::Mat frame = DrawMouthFrame(m, options, cv::Size(144, 108), &rng);
-  // In each column the upper 45 % of the lower lip's run of lip pixels, made brighter.
-  const cv::Vec3d lip = options.lip, lit(20, 30, 25);
+  // In each column the lower 55 % of the lower lip's run of lip pixels, made darker.
+  const cv::Vec3d lip = options.lip, darker(-15, -10, -25);
   const int first = static_cast<int>(m.centre_x_px - 0.4 * m.width_px);
   const int last = static_cast<int>(m.centre_x_px + 0.4 * m.width_px);
   const double tilt = std::tan(m.angle_rad);
@@ -224,9 +225,9 @@ TEST(TemplateFitter, AGapEndsAtTheLowerLipNotAtTheLitPartWithinIt) {
       const cv::Vec3d d = cv::Vec3d(p[0], p[1], p[2]) - lip;
       if (std::sqrt(d.dot(d)) < 30.0) run.push_back(y);
     }
-    for (size_t k = 0; k < run.size() * 45 / 100; ++k) {
+    for (size_t k = run.size() * 45 / 100; k < run.size(); ++k) {
       cv::Vec3b& p = frame.at<cv::Vec3b>(run[k], x);
-      for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<uint8_t>(p[c] + lit[c]);
+      for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<uint8_t>(p[c] + darker[c]);
     }
   }
   cv::GaussianBlur(frame, frame, cv::Size(0, 0), 0.7);
