@@ -311,11 +311,11 @@ TEST(RenderedMouth, LargeMouthsWidthFollowsASpreadAfterARounding) {
 // mouth the frames held until then passed the 64 MB of TrackVideoOptions::hold_bytes, and
 // the first 5 stayed lost.) FindFace tries a frame again with its edges replicated outwards.
 TEST_F(RenderedPhotoFace, FindsTheFaceOfACloseUpThatRunsOffTheFrame) {
-  render::SceneOptions scene;
-  scene.face_path = render::kSampleFacePhoto;
+  render::SceneOptions scene = PhotoScene(0.0);
   scene.mouth_width_px = 100.0;
   scene.width_px = 640;
   scene.height_px = 360;
+  scene.noise_sigma = 0.0;
   scene.motion = true;
   render::FaceScene face(scene);
   MouthFinder finder;

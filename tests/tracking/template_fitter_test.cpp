@@ -143,6 +143,18 @@ TEST(TemplateFitter, AThinGapOffTheSeamIsFoundByItsHue) {
   EXPECT_GT(refit(1.2, 0.0), 0.5);
 }
 
+// A camera's blur (σ = 0.7 px) and noise (2 grey levels) on a frame drawn sharp and then
+// repainted in part.
+void BlurAndAddNoise(cv::Mat* frame, cv::RNG* rng) {
+  cv::GaussianBlur(*frame, *frame, cv::Size(0, 0), 0.7);
+  cv::Mat noise(frame->size(), CV_16SC3);
+  rng->fill(noise, cv::RNG::NORMAL, 0, 2.0);
+  cv::Mat noisy;
+  frame->convertTo(noisy, CV_16SC3);
+  noisy += noise;
+  noisy.convertTo(*frame, CV_8UC3);
+}
+
 // A shadow under the lower lip, in GRID's lbax4n's colours (frame 60's central column: lip
 // (44, 78, 200), skin (47, 110, 202), and between them 4 px of shadow with the skin's
 // chroma but the lip's luma, about 27 grey levels below the skin): as dark as the lip, it
@@ -178,13 +190,7 @@ TEST(TemplateFitter, TheLowerLipEndsWhereItsChromaDoesNotInTheShadowBelowIt) {
         for (int k = 0; k < 3; ++k) p[k] = cv::saturate_cast<uint8_t>(p[k] - darker);
       }
     }
-    cv::GaussianBlur(frame, frame, cv::Size(0, 0), 0.7);
-    cv::Mat noise(frame.size(), CV_16SC3);
-    rng.fill(noise, cv::RNG::NORMAL, 0, 2.0);
-    cv::Mat noisy;
-    frame.convertTo(noisy, CV_16SC3);
-    noisy += noise;
-    noisy.convertTo(frame, CV_8UC3);
+    BlurAndAddNoise(&frame, &rng);
     const FitResult fit = FitFromScratch(frame, m);
     // Closed, the template's edge lies at the shadow's foot (10.9 px for 7.2); opened 8 px,
     // the lower lip drawn thicker, it keeps to the lip (12.8 for 12.4).
@@ -230,13 +236,7 @@ TEST(TemplateFitter, AGapEndsAtTheLowerLipNotAtTheLitPartWithinIt) {
       for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<uint8_t>(p[c] + darker[c]);
     }
   }
-  cv::GaussianBlur(frame, frame, cv::Size(0, 0), 0.7);
-  cv::Mat noise(frame.size(), CV_16SC3);
-  rng.fill(noise, cv::RNG::NORMAL, 0, 2.0);
-  cv::Mat noisy;
-  frame.convertTo(noisy, CV_16SC3);
-  noisy += noise;
-  noisy.convertTo(frame, CV_8UC3);
+  BlurAndAddNoise(&frame, &rng);
   const FitResult fit = FitFromScratch(frame, m);
   EXPECT_NEAR(fit.measures.opening_px, m.opening_px, 0.7);
   EXPECT_NEAR(fit.lips.inner_lower_px, m.opening_px - m.inner_upper_px, 0.7);
