@@ -44,6 +44,24 @@ cv::Vec3d ProfileColour(const Patch& patch, const std::vector<int>& columns,
   return sum * (1.0 / static_cast<double>(columns.size()));
 }
 
+// Where `share(t)` (0 at `from`, rising towards 1 across an edge) first reaches 1/2, read
+// every `spacing` px up to `to` and interpolated linearly from the sample before: the
+// half-way crossing of a colour profile projected onto the axis between its two sides.
+// False when it never gets there.
+template <typename Share>
+bool HalfCrossing(double from, double to, double spacing, const Share& share, double* at) {
+  double previous = 0.0;
+  for (double t = from + spacing; t <= to + 1e-9; t += spacing) {
+    const double p = share(t);
+    if (p >= 0.5) {
+      *at = t - spacing + spacing * (0.5 - previous) / std::max(1e-9, p - previous);
+      return true;
+    }
+    previous = p;
+  }
+  return false;
+}
+
 // Φ(z) and φ(z) of the standard normal, tabulated over |z| ≤ 8 and interpolated:
 // FitNarrowGap needs tens of thousands of each per frame.
 class NormalTable {
@@ -208,19 +226,11 @@ bool RefineGapEdge(const Patch& patch, const Geometry& g, Curve curve, double* r
     const cv::Vec3d axis = interior - lip;
     const double norm2 = axis.dot(axis);
     if (norm2 < kMinContrast * kMinContrast) return false;
-    double previous = 0.0, crossing = 0.0;
-    bool found = false;
-    for (double t = -d + kSpacing; t <= d + 1e-9; t += kSpacing) {
-      const double p = (ProfileColour(patch, columns, rows, shift + inward * t) - lip).dot(axis) / norm2;
-      if (p >= 0.5) {
-        const double t0 = t - kSpacing;
-        crossing = t0 + kSpacing * (0.5 - previous) / std::max(1e-9, p - previous);
-        found = true;
-        break;
-      }
-      previous = p;
-    }
-    if (!found) return false;
+    auto share = [&](double t) {
+      return (ProfileColour(patch, columns, rows, shift + inward * t) - lip).dot(axis) / norm2;
+    };
+    double crossing = 0.0;
+    if (!HalfCrossing(-d, d, kSpacing, share, &crossing)) return false;
     shift += inward * crossing;
     if (std::abs(crossing) < 0.02) break;
   }
@@ -291,17 +301,11 @@ bool LowerLipChromaEdge(const Patch& patch, const Geometry& g, double* rows_shif
   const cv::Vec2d axis = skin - lip;
   const double norm2 = axis.dot(axis);
   if (norm2 < kMinChroma * kMinChroma) return false;
-  double previous = 0.0;
-  for (double t = lip_mid + kSpacing; t <= skin_at + 1e-9; t += kSpacing) {
-    const double p = (chroma(t) - lip).dot(axis) / norm2;
-    if (p >= 0.5) {
-      const double edge = t - kSpacing + kSpacing * (0.5 - previous) / std::max(1e-9, p - previous);
-      *rows_shift = LumaEdgeNear(patch, columns, rows, edge) / patch.step;
-      return true;
-    }
-    previous = p;
-  }
-  return false;
+  auto share = [&](double t) { return (chroma(t) - lip).dot(axis) / norm2; };
+  double edge = 0.0;
+  if (!HalfCrossing(lip_mid, skin_at, kSpacing, share, &edge)) return false;
+  *rows_shift = LumaEdgeNear(patch, columns, rows, edge) / patch.step;
+  return true;
 }
 
 // A gap a few px tall is too narrow for RefineGapEdge: what lies 1.5 px inside an edge
