@@ -123,14 +123,14 @@ class OuterCurve {
  public:
   OuterCurve(Curve curve, size_t cols) : curve_(curve), local_u_(cols), prefix_(cols), slope_(cols), rows_(cols) {}
 
-  // The curve over columns first..last, and (with_local_u) the local u' of each.
-  void Update(const Geometry& g, const Patch& patch, int first, int last, bool with_local_u) {
+  // The curve over columns first..last, and for the upper one the local u' of each (which
+  // Outer reads the columns' cover from).
+  void Update(const Geometry& g, const Patch& patch, int first, int last) {
     const bool upper = curve_ == Curve::kUpper;
-    const Key key = {static_cast<double>(first), static_cast<double>(last), with_local_u ? 1.0 : 0.0,
-                     g.du, g.dv, g.cos_a, g.sin_a, g.half, upper ? g.upper : g.lower,
-                     upper ? g.upper_q : g.lower_q, upper ? g.bow : 0.0, g.blunt, g.skew};
+    const Key key = {static_cast<double>(first), static_cast<double>(last), g.du, g.dv, g.cos_a, g.sin_a, g.half,
+                     upper ? g.upper : g.lower, upper ? g.upper_q : g.lower_q, upper ? g.bow : 0.0, g.blunt, g.skew};
     if (filled_ && key == key_) return;
-    ColumnRows(g, curve_, patch, first, last, rows_.data(), with_local_u ? local_u_.data() : nullptr);
+    ColumnRows(g, curve_, patch, first, last, rows_.data(), upper ? local_u_.data() : nullptr);
     for (int i = first; i <= last; ++i) {
       const size_t c = static_cast<size_t>(i - first);
       prefix_[c] = detail::Prefix(patch.s, patch.ps, patch.rows, i, rows_[c]);
@@ -139,13 +139,13 @@ class OuterCurve {
     key_ = key;
     filled_ = true;
   }
-  double LocalU(size_t c) const { return local_u_[c]; }
+  double LocalU(size_t c) const { return local_u_[c]; }  // the upper curve's
   double Prefix(size_t c) const { return prefix_[c]; }  // of patch.s at the curve
   double Slope(size_t c) const { return slope_[c]; }    // patch.ds at the curve
 
  private:
   // Everything ColumnRows reads of the geometry for this curve (TermsOf), and the columns.
-  using Key = std::array<double, 13>;
+  using Key = std::array<double, 12>;
   Curve curve_;
   Key key_{};
   bool filled_ = false;
@@ -177,16 +177,13 @@ class Energy {
     const int first = std::max(0, static_cast<int>(std::floor(std::min(x[kLeftU], x[kRightU]) / step + patch_.ci)) - 1);
     const int last = std::min(patch_.cols - 1, static_cast<int>(std::ceil(std::max(x[kLeftU], x[kRightU]) / step + patch_.ci)) + 1);
     if (last < first) return total - Prior(x, 0, kInnerMid);
-    upper_.Update(g, patch_, first, last, true);
-    lower_.Update(g, patch_, first, last, false);
+    upper_.Update(g, patch_, first, last);
+    lower_.Update(g, patch_, first, last);
     for (int i = first; i <= last; ++i) {
       const size_t c = static_cast<size_t>(i - first);
       const double coverage = std::clamp((g.half - std::abs(upper_.LocalU(c))) / step + 0.5, 0.0, 1.0);
       if (coverage <= 0.0) continue;
-      // Band() of the lip score between the two curves, from what they keep.
-      const double region = lower_.Prefix(c) - upper_.Prefix(c);
-      const double edges = upper_.Slope(c) - lower_.Slope(c);
-      total += coverage * (step * (region * step + edge * edges));
+      total += coverage * BandOf(upper_.Prefix(c), lower_.Prefix(c), upper_.Slope(c), lower_.Slope(c), edge);
     }
     return total - Prior(x, 0, kInnerMid);
   }
@@ -236,10 +233,16 @@ class Energy {
   double Band(const std::vector<float>& values, const std::vector<double>& prefix,
               const std::vector<float>& slope, int column, double r_top, double r_bottom,
               double edge) const {
+    return BandOf(Prefix(values, prefix, patch_.rows, column, r_top),
+                  Prefix(values, prefix, patch_.rows, column, r_bottom),
+                  Sample(slope, patch_.rows, column, r_top), Sample(slope, patch_.rows, column, r_bottom), edge);
+  }
+
+  // Band() from the prefix integrals and slopes at its two rows.
+  double BandOf(double prefix_top, double prefix_bottom, double slope_top, double slope_bottom, double edge) const {
     const double step = patch_.step;
-    const double region = Prefix(values, prefix, patch_.rows, column, r_bottom) -
-                          Prefix(values, prefix, patch_.rows, column, r_top);
-    const double edges = Sample(slope, patch_.rows, column, r_top) - Sample(slope, patch_.rows, column, r_bottom);
+    const double region = prefix_bottom - prefix_top;
+    const double edges = slope_top - slope_bottom;
     return step * (region * step + edge * edges);
   }
 
