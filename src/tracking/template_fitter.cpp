@@ -470,7 +470,13 @@ FitResult TemplateFitter::Fit(const cv::Mat& bgr, const LipColourModel& colours,
     energy.FixOuter(x);
     result.energy_evaluations += ScanInner(energy, spacing, &x);
     const Geometry searched = FromParams(x);
-    raised = searched.upper < kThinUpperShare * searched.lower &&
+    // The lips' own thicknesses, not their heights about the corner line: with teeth left
+    // out, the corners can sit as low as the lower lip's middle (GRID's swiz3n, frames
+    // 41–44: 5.7 px above the line and 10.1 below, but a 1.4 px upper lip over a 14.4 px
+    // lower one), and the teeth read as closed lips.
+    const double upper_lip = searched.upper - searched.inner_upper;
+    const double lower_lip = searched.lower - searched.inner_lower;
+    raised = upper_lip < kThinUpperShare * lower_lip &&
              RaiseTopOverTeeth(&energy, patch, colours, spacing, 2.0 * reach, &x, &result.energy_evaluations);
     result.energy_evaluations +=
         CoordinateSearch(inner_energy, MakeBounds(x), kInnerParams, first, least, 160, &x);

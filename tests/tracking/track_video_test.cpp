@@ -553,6 +553,25 @@ TEST(LipTracker, ReportsTheLowerLipAboveTheShadowUnderIt) {
   EXPECT_LT(most - least, 2.0);
 }
 
+// GRID's swiz3n shows its upper teeth on frames 41–44 (the landmark net: 11–13 px open).
+// The fit had slid onto the lower lip there, its corner line through that lip's middle: on
+// frame 42, 5.7 px of template above the line and 10.1 below, a 1.4 px upper lip over a
+// 14.4 px lower one. The raised tops over teeth were tried only for an upper height under
+// 0.35 of the lower, so not there, and the teeth read as closed lips (0 px). Tried on the
+// lips' thicknesses they are taken in: 2.8–4.6 px.
+TEST(LipTracker, TeethAboveAFitSlidOntoTheLowerLipOpenTheMouth) {
+  const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "grid" / "swiz3n.mpg";
+  if (!fs::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
+  auto source = media::OpenFrameSource(clip.string(), {});
+  LipTracker tracker{TrackerOptions{}};
+  media::VideoFrame frame;
+  for (int k = 0; k <= 44 && source->Next(&frame); ++k) {
+    const MouthObservation seen = tracker.Track(MatOf(frame));
+    ASSERT_TRUE(seen.ok) << "frame " << k;
+    if (k >= 41) EXPECT_GT(seen.measures.opening_px, 2.0) << "frame " << k;
+  }
+}
+
 // On pcavs_741400104 cut 6 px narrower and shorter (at 2, 0; compare.py's second crop,
 // here in memory) every start candidate fits the dark gap between the pale lips as the
 // lips, and so do lips drawn around that gap (LipTracker::Start). By default that frame is
