@@ -23,7 +23,10 @@ videos in the work dir; `draw.py CLIP FRAME OUT.png --work DIR` then draws a fra
 --crops N (also track each clip cut 6 px smaller N ways, up to 8, and print the opening r's
 spread: a crop moves the face box and so the tracker's start, and on the faces clips one
 start's r can be 0.7 from another's; judge a change there by the mean over the crops, and
-by the frames lost over them, which that r leaves out).
+by the frames lost over them, which that r leaves out; its `self` column is the tracker's
+opening r on each crop against its own uncropped track: GRID 0.88-0.98, the faces 0.67 and
+0.77, where the net agrees with itself at 0.95 on a crop of each, so the faces' spread is
+the tracker's).
 The tracker is $DVM_TRACK, else /tmp/dvm-track-snapshot, else build/release/bin/dvm-track
 (or build/bin/dvm-track) of this checkout. The landmark net runs ~2.5 frames/s on the tfjs
 WASM backend on one core (`landmarks.js --backend cpu` gives the same numbers at ~0.1 frames/s).
@@ -247,12 +250,14 @@ def print_crops(clips, tracker, a):
     and width's r against the uncropped clip's landmarks (measures that a crop does not move)."""
     print(f"\nthe clips cropped {a.crops} ways (6 px narrower and shorter, at CROPS' offsets): "
           "opening r each, then mean and min; width r mean; frames dvm-track lost over the crops "
-          "(r is over the frames both tracked)")
+          "(r is over the frames both tracked); self = dvm-track's opening r on each crop against "
+          "its own on the uncropped clip, mean (no landmarks: how far a crop alone moves the track)")
     means = {"GRID": [], "faces": []}
     for clip in clips:
         name = os.path.splitext(os.path.basename(clip))[0]
         lm = read_csv(os.path.join(a.work, name + ".landmarks.csv"), list(PARAMS))
-        opening, width, lost = [], [], 0
+        uncropped = read_csv(os.path.join(a.work, name + ".track.csv"), list(PARAMS))
+        opening, width, lost, self_r = [], [], 0, []
         for dx, dy in CROPS[:a.crops]:
             cropped = os.path.join(a.work, f"{name}.crop{dx}{dy}.mp4")
             if not os.path.isfile(cropped) or os.path.getmtime(cropped) < os.path.getmtime(clip):
@@ -265,7 +270,9 @@ def print_crops(clips, tracker, a):
             t = subprocess.run([tracker, cropped, "-o", tcsv] + a.track_args.split(), capture_output=True, text=True)
             if t.returncode != 0:
                 fail(f"{cropped}: dvm-track failed: {t.stderr.strip()}")
-            st = stats(read_csv(tcsv, list(PARAMS)), lm)
+            track = read_csv(tcsv, list(PARAMS))
+            st = stats(track, lm)
+            self_r.append(stats(track, uncropped)["opening_r"])
             opening.append(st["opening_r"])
             width.append(st["width_r"])
             lost += st["lost_dvm"]
@@ -273,7 +280,7 @@ def print_crops(clips, tracker, a):
         means["GRID" if clip.endswith(".mpg") else "faces"].append(mean_o)
         print(f"{name:<22} " + " ".join(f"{x:6.3f}" for x in opening) +
               f" | mean {mean_o:6.3f} min {min(opening):6.3f} | width {sum(width) / len(width):6.3f}"
-              f" | lost {lost}")
+              f" | lost {lost} | self {sum(self_r) / len(self_r):6.3f}")
     for group, values in means.items():
         if values:
             print(f"{'mean ' + group:<22} opening r over the crops {sum(values) / len(values):6.3f}")
