@@ -259,14 +259,10 @@ double LumaEdgeNear(const Patch& patch, const std::vector<int>& columns, const s
   }
   const double above = luma(at - kHalfStepPx), below = luma(at + kHalfStepPx);
   if (std::abs(below - above) < kMinLumaStep) return edge;
-  const double half = 0.5 * (above + below), sign = below > above ? 1.0 : -1.0;
-  double previous = above;
-  for (double t = at - kHalfStepPx + kSpacing; t <= at + kHalfStepPx + 1e-9; t += kSpacing) {
-    const double y = luma(t);
-    if (sign * (y - half) >= 0.0) return t - kSpacing + kSpacing * (half - previous) / (y - previous);
-    previous = y;
-  }
-  return edge;
+  auto share = [&](double t) { return (luma(t) - above) / (below - above); };
+  double crossing = edge;
+  HalfCrossing(at - kHalfStepPx, at + kHalfStepPx, kSpacing, share, &crossing);
+  return crossing;
 }
 
 }  // namespace
