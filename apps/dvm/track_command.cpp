@@ -1,4 +1,4 @@
-// dvm track INPUT -o track.csv [--overlay overlay.mp4] [--roi x,y,w,h] [--deinterlace M] [--live]
+// dvm track INPUT -o track.csv [--overlay overlay.mp4] [--roi x,y,w,h] [--starts N] [--deinterlace M] [--live]
 //           [--size WxH] [--fps N]
 
 #include <cstdio>
@@ -53,6 +53,12 @@ int main(int argc, char** argv) {
                        "dvm render's truth), or 'visible', where the lip colour ends (as "
                        "68-point landmark annotations)")
             ->check(CLI::IsMember({"tip", "visible"}))
+            ->capture_default_str();
+        app.add_option("--starts", options.starts,
+                       "track from this many starts side by side (the face box moved by 2 px "
+                       "each way) and report their mean: steadier where the lips hardly stand "
+                       "out from the skin, at as many times the work")
+            ->check(CLI::Range(1, dvm::tracking::kMaxStarts))
             ->capture_default_str();
         dvm::app::AddDeinterlaceOption(app, deinterlace);
         app.add_flag("--live", options.source.live,

@@ -149,13 +149,16 @@ bool LipTracker::Start(const cv::Mat& bgr, bool* plausible) {
   std::vector<MouthStart> candidates;
   std::optional<cv::Rect> face;
   cv::Rect region;
+  const cv::Rect frame(0, 0, bgr.cols, bgr.rows);
   if (options_.roi) {
-    region = *options_.roi;
+    region = (*options_.roi + options_.start_offset_px) & frame;
+    if (region.width < 8 || region.height < 6) region = *options_.roi;
   } else {
     cv::Mat gray;
     cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
     face = finder_.FindFace(gray);
     if (!face) return false;
+    if (const cv::Rect moved = (*face + options_.start_offset_px) & frame; !moved.empty()) face = moved;
     region = MouthFinder::MouthRegion(*face, bgr.size());
   }
   if (std::optional<MouthStart> blob = MouthFinder::FindMouth(bgr, region)) {

@@ -38,6 +38,9 @@ bool PlausibleStart(const LipTemplate& lips);
 
 struct TrackerOptions {
   std::optional<cv::Rect> roi;  // search the mouth here instead of below a detected face
+  // The detected face box (or `roi`) moved by this before the mouth is searched in it: the
+  // starts of an ensemble of tracks (TrackVideoOptions::starts).
+  cv::Point start_offset_px{0, 0};
   std::string cascade_path = DefaultFaceCascadePath();
   FitOptions fit;
   double colour_adaptation = 0.03;  // share of a frame's colours blended into the model

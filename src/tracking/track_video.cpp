@@ -1,7 +1,9 @@
 #include "tracking/track_video.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <deque>
 #include <memory>
@@ -119,6 +121,50 @@ class OverlayStream {
   media::VideoFrame canvas_;
 };
 
+// The ensemble's starts (TrackVideoOptions::starts): the face box as found, then moved by
+// 2 px along each axis, then diagonally. On the faces clips the opening's r with the
+// landmark net ranged 0.32–0.77 (pcavs_00015) and 0.27–0.60 (pcavs_741400104) over these
+// nine; the mean of the first five reached 0.69 and 0.58.
+const std::array<cv::Point, kMaxStarts> kStartOffsets = {
+    {{0, 0}, {-2, 0}, {2, 0}, {0, -2}, {0, 2}, {-2, -2}, {2, 2}, {-2, 2}, {2, -2}}};
+
+// One frame as the ensemble saw it: the mean measures and confidence over the tracks that
+// hold the mouth, the template (and so centre and angle) of the one nearest that mean, and
+// the first track's status (which the holding and searching follow).
+MouthObservation Combine(const std::vector<MouthObservation>& seen) {
+  MouthObservation combined = seen.front();
+  if (seen.size() == 1 || !combined.ok) return combined;
+  MouthMeasures mean;
+  double confidence = 0.0;
+  int count = 0;
+  for (const MouthObservation& s : seen) {
+    if (!s.ok) continue;
+    mean.width_px += s.measures.width_px;
+    mean.opening_px += s.measures.opening_px;
+    mean.upper_px += s.measures.upper_px;
+    mean.lower_px += s.measures.lower_px;
+    confidence += s.confidence;
+    ++count;
+  }
+  if (count == 0) return combined;
+  mean.width_px /= count;
+  mean.opening_px /= count;
+  mean.upper_px /= count;
+  mean.lower_px /= count;
+  auto distance = [&mean](const MouthMeasures& m) {
+    return std::abs(m.width_px - mean.width_px) + std::abs(m.opening_px - mean.opening_px) +
+           std::abs(m.upper_px - mean.upper_px) + std::abs(m.lower_px - mean.lower_px);
+  };
+  const MouthObservation* nearest = nullptr;
+  for (const MouthObservation& s : seen) {
+    if (s.ok && (nearest == nullptr || distance(s.measures) < distance(nearest->measures))) nearest = &s;
+  }
+  combined.lips = nearest->lips;
+  combined.measures = mean;
+  combined.confidence = confidence / count;
+  return combined;
+}
+
 // A region given for the mouth must lie in the frames: one beyond them (coordinates from a
 // larger copy of the video, say) left every frame lost with no word why.
 void CheckRoiInFrame(const MouthRegionPx& roi, const media::VideoFrame& frame, const std::string& name) {
@@ -165,6 +211,7 @@ bool TrackVideoOptions::IsValid(std::string* why) const {
     return fail("roi must lie in the frame and be at least 8×6 px");
   }
   if (overlay_crf < 0 || overlay_crf > 51) return fail("overlay crf must be in 0..51");
+  if (starts < 1 || starts > kMaxStarts) return fail("starts must be in 1.." + std::to_string(kMaxStarts));
   return source.IsValid(why);
 }
 
@@ -181,14 +228,19 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   if (options.use_roi) {
     tracker_options.roi = cv::Rect(options.roi.x, options.roi.y, options.roi.width, options.roi.height);
   }
-  LipTracker tracker(tracker_options);
+  std::vector<LipTracker> trackers;
+  for (int k = 0; k < options.starts; ++k) {
+    tracker_options.start_offset_px = kStartOffsets[static_cast<size_t>(k)];
+    trackers.emplace_back(tracker_options);
+  }
   TrackCsvStream csv(options.track_path);
   OverlayStream overlay(options.overlay_path, options.overlay_crf, *source);
 
   TrackVideoResult result;
   result.track = EmptyTrack();
   double work_ms = 0.0;
-  auto emit = [&](const media::VideoFrame& frame, const MouthObservation& seen) {
+  auto emit = [&](const media::VideoFrame& frame, const std::vector<MouthObservation>& each) {
+    const MouthObservation seen = Combine(each);
     const io::TrackFrame row = RowOf(frame, seen);
     csv.Add(row);
     overlay.Add(frame, seen);
@@ -200,42 +252,55 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   // pixels; once it is found they are tracked backwards from there. A live source's frames
   // go out as they come.
   const bool hold = options.hold_bytes > 0 && !source->live();
-  std::deque<std::pair<media::VideoFrame, MouthObservation>> held;
+  std::deque<std::pair<media::VideoFrame, std::vector<MouthObservation>>> held;
   size_t held_bytes = 0;
   auto emit_held = [&] {
     for (const auto& [held_frame, held_seen] : held) emit(held_frame, held_seen);
     held.clear();
     held_bytes = 0;
   };
-  // One frame through `with` (the tracker, or its backward copy), timed as work.
-  auto track = [&](LipTracker& with, media::VideoFrame& from) {
+  // One frame through `with` (a tracker, or its backward copy).
+  auto track = [](LipTracker& with, media::VideoFrame& from) {
+    return with.Track(cv::Mat(from.height, from.width, CV_8UC3, from.pixels.data()));
+  };
+  media::VideoFrame frame;
+  std::vector<MouthObservation> seen(trackers.size());
+  while (source->Next(&frame)) {
+    if (result.frames == 0 && options.use_roi) CheckRoiInFrame(options.roi, frame, source->name());
+    // The frame through every track, timed as work.
     const auto start = std::chrono::steady_clock::now();
-    const MouthObservation seen = with.Track(cv::Mat(from.height, from.width, CV_8UC3, from.pixels.data()));
+    bool searched = false;
+    for (size_t k = 0; k < trackers.size(); ++k) {
+      seen[k] = track(trackers[k], frame);
+      searched = searched || seen[k].searched;
+    }
     const double ms = MillisecondsSince(start);
     work_ms += ms;
     result.max_work_ms = std::max(result.max_work_ms, ms);
-    if (!seen.searched) result.max_fit_work_ms = std::max(result.max_fit_work_ms, ms);
-    return seen;
-  };
-  media::VideoFrame frame;
-  while (source->Next(&frame)) {
-    if (result.frames == 0 && options.use_roi) CheckRoiInFrame(options.roi, frame, source->name());
-    const MouthObservation seen = track(tracker, frame);
-    if (seen.implausible_start) ++result.implausible_starts;
-    if (seen.ok && !held.empty()) {
-      // Backwards from here, on a copy of the tracker as this frame left it, until its
-      // first poor fit (the forward tracker counts several before it calls the mouth
-      // lost); the frames before that stay lost.
-      LipTracker backward = tracker;
-      for (auto it = held.rbegin(); it != held.rend(); ++it) {
-        const MouthObservation back = track(backward, it->first);
-        if (!back.ok || back.confidence < tracker_options.lost_confidence) break;
-        it->second = back;
-        ++result.backward_frames;
+    if (!searched) result.max_fit_work_ms = std::max(result.max_fit_work_ms, ms);
+    if (seen.front().implausible_start) ++result.implausible_starts;
+    if (seen.front().ok && !held.empty()) {
+      // Backwards from here, on a copy of each track that holds the mouth as this frame
+      // left it, until its first poor fit (the forward tracker counts several before it
+      // calls the mouth lost); the frames before that stay lost.
+      for (size_t k = 0; k < trackers.size(); ++k) {
+        if (!seen[k].ok) continue;
+        LipTracker backward = trackers[k];
+        for (auto it = held.rbegin(); it != held.rend(); ++it) {
+          const auto back_start = std::chrono::steady_clock::now();
+          const MouthObservation back = track(backward, it->first);
+          const double back_ms = MillisecondsSince(back_start);
+          work_ms += back_ms;
+          result.max_work_ms = std::max(result.max_work_ms, back_ms);
+          if (!back.searched) result.max_fit_work_ms = std::max(result.max_fit_work_ms, back_ms);
+          if (!back.ok || back.confidence < tracker_options.lost_confidence) break;
+          it->second[k] = back;
+          if (k == 0) ++result.backward_frames;
+        }
       }
       emit_held();
     }
-    if (seen.ok || !hold) {
+    if (seen.front().ok || !hold) {
       emit(frame, seen);
     } else {
       held.emplace_back(frame, seen);

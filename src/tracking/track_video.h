@@ -44,6 +44,12 @@ struct TrackVideoOptions {
   bool use_roi = false;       // search the mouth in `roi` instead of below a detected face
   MouthRegionPx roi;
   bool corner_tips = true;    // see FitOptions::corner_tips
+  // Tracks run side by side over the same frames, each from the face box (or roi) moved by
+  // a px or two (kStartOffsets), 1 to kMaxStarts: each frame reports their mean measures
+  // over those that hold the mouth, and the template of the one nearest that mean. A track
+  // depends on its start where the lips hardly stand out from the skin (pale lips, a lit
+  // upper lip); the mean of several is steadier, at as many times the tracking work.
+  int starts = 1;
   media::FrameSourceOptions source;  // live mode, capture size and fps, threads
   bool keep_frames = true;    // result.track.frames holds every frame (off for long runs)
   // Pixels of the frames held while the mouth is lost, to be tracked backwards once it is
@@ -54,6 +60,8 @@ struct TrackVideoOptions {
 
   bool IsValid(std::string* why) const;
 };
+
+inline constexpr int kMaxStarts = 9;
 
 struct TrackVideoResult {
   io::Track track;  // parameters and extra columns always; frames when keep_frames

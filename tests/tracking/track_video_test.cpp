@@ -227,6 +227,68 @@ TEST(TrackVideo, ARegionBeyondTheFramesFailsAndLeavesNoOutput) {
   EXPECT_EQ(TrackVideo(options).frames, 3);
 }
 
+TEST(TrackVideo, StartsOutsideOneToNineAreRefused) {
+  TrackVideoOptions options;
+  options.input = "in.mp4";
+  std::string why;
+  for (const int starts : {0, kMaxStarts + 1}) {
+    options.starts = starts;
+    EXPECT_FALSE(options.IsValid(&why)) << starts;
+    EXPECT_NE(why.find("starts"), std::string::npos) << why;
+    EXPECT_THROW(TrackVideo(options), std::invalid_argument);
+  }
+  options.starts = kMaxStarts;
+  EXPECT_TRUE(options.IsValid(&why)) << why;
+}
+
+// GRID's lbax4n is one of the clips whose track moves with its start (the opening's r with
+// the landmark net 0.75–0.96 over the face box moved by 2 px). Three starts report, frame by
+// frame, the mean of three trackers run from the face box, 2 px left and 2 px right of it,
+// and the centre of one of them.
+TEST(TrackVideo, SeveralStartsReportTheMeanOfTracksFromMovedFaceBoxes) {
+  const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "grid" / "lbax4n.mpg";
+  if (!fs::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
+  TrackVideoOptions options;
+  options.input = clip.string();
+  options.starts = 3;
+  const TrackVideoResult result = TrackVideo(options);
+  ASSERT_EQ(result.track.frames.size(), 75u);
+  EXPECT_EQ(result.lost_frames, 0);
+
+  std::vector<LipTracker> trackers;
+  for (const cv::Point offset : {cv::Point(0, 0), cv::Point(-2, 0), cv::Point(2, 0)}) {
+    TrackerOptions tracker_options;
+    tracker_options.start_offset_px = offset;
+    trackers.emplace_back(tracker_options);
+  }
+  media::FrameSourceOptions source_options;
+  source_options.format = media::PixelFormat::kBgr24;
+  auto source = media::OpenFrameSource(clip.string(), source_options);
+  media::VideoFrame frame;
+  double most_apart = 0.0;
+  for (const io::TrackFrame& row : result.track.frames) {
+    ASSERT_TRUE(source->Next(&frame));
+    const cv::Mat bgr(frame.height, frame.width, CV_8UC3, frame.pixels.data());
+    double opening = 0.0, width = 0.0, least = 1e9, most = -1e9;
+    bool centre_of_one = false;
+    for (LipTracker& tracker : trackers) {
+      const MouthObservation seen = tracker.Track(bgr);
+      ASSERT_TRUE(seen.ok);
+      opening += seen.measures.opening_px / 3.0;
+      width += seen.measures.width_px / 3.0;
+      least = std::min(least, seen.measures.opening_px);
+      most = std::max(most, seen.measures.opening_px);
+      centre_of_one = centre_of_one || (seen.lips.centre_x_px == row.extra[0] && seen.lips.centre_y_px == row.extra[1]);
+    }
+    SCOPED_TRACE("frame " + std::to_string(row.frame));
+    EXPECT_NEAR(row.values[1], opening, 1e-9);
+    EXPECT_NEAR(row.values[0], width, 1e-9);
+    EXPECT_TRUE(centre_of_one);
+    most_apart = std::max(most_apart, most - least);
+  }
+  EXPECT_GT(most_apart, 1.0);  // the starts do move the track: the mean is not one track's
+}
+
 TEST(TrackVideo, CommandTracksAY4mStreamOnStandardInput) {
   ScratchDir dir;
   const Rendered r = Render(50, DrawStyle::kEllipses, 2.0, 0.6, 12, 8);
