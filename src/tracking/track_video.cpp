@@ -263,6 +263,13 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   auto track = [](LipTracker& with, media::VideoFrame& from) {
     return with.Track(cv::Mat(from.height, from.width, CV_8UC3, from.pixels.data()));
   };
+  // One frame's tracking work (every track's, or one backward copy's), since `start`.
+  auto count_work = [&](std::chrono::steady_clock::time_point start, bool searched) {
+    const double ms = MillisecondsSince(start);
+    work_ms += ms;
+    result.max_work_ms = std::max(result.max_work_ms, ms);
+    if (!searched) result.max_fit_work_ms = std::max(result.max_fit_work_ms, ms);
+  };
   media::VideoFrame frame;
   std::vector<MouthObservation> seen(trackers.size());
   while (source->Next(&frame)) {
@@ -274,10 +281,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
       seen[k] = track(trackers[k], frame);
       searched = searched || seen[k].searched;
     }
-    const double ms = MillisecondsSince(start);
-    work_ms += ms;
-    result.max_work_ms = std::max(result.max_work_ms, ms);
-    if (!searched) result.max_fit_work_ms = std::max(result.max_fit_work_ms, ms);
+    count_work(start, searched);
     if (seen.front().implausible_start) ++result.implausible_starts;
     if (seen.front().ok && !held.empty()) {
       // Backwards from here, on a copy of each track that holds the mouth as this frame
@@ -289,10 +293,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
         for (auto it = held.rbegin(); it != held.rend(); ++it) {
           const auto back_start = std::chrono::steady_clock::now();
           const MouthObservation back = track(backward, it->first);
-          const double back_ms = MillisecondsSince(back_start);
-          work_ms += back_ms;
-          result.max_work_ms = std::max(result.max_work_ms, back_ms);
-          if (!back.searched) result.max_fit_work_ms = std::max(result.max_fit_work_ms, back_ms);
+          count_work(back_start, back.searched);
           if (!back.ok || back.confidence < tracker_options.lost_confidence) break;
           it->second[k] = back;
           if (k == 0) ++result.backward_frames;

@@ -57,6 +57,8 @@ std::vector<testing::TrackedMouth> Tracked(const io::Track& track) {
   return out;
 }
 
+cv::Mat MatOf(media::VideoFrame& frame) { return cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()); }
+
 // r's frames written to dir/in.mp4 (H.264), and the options that track it, with r's mouth
 // region, into dir/track.csv.
 TrackVideoOptions WrittenClip(const Rendered& r, const fs::path& dir) {
@@ -261,14 +263,12 @@ TEST(TrackVideo, SeveralStartsReportTheMeanOfTracksFromMovedFaceBoxes) {
     tracker_options.start_offset_px = offset;
     trackers.emplace_back(tracker_options);
   }
-  media::FrameSourceOptions source_options;
-  source_options.format = media::PixelFormat::kBgr24;
-  auto source = media::OpenFrameSource(clip.string(), source_options);
+  auto source = media::OpenFrameSource(clip.string(), {});
   media::VideoFrame frame;
   double most_apart = 0.0;
   for (const io::TrackFrame& row : result.track.frames) {
     ASSERT_TRUE(source->Next(&frame));
-    const cv::Mat bgr(frame.height, frame.width, CV_8UC3, frame.pixels.data());
+    const cv::Mat bgr = MatOf(frame);
     double opening = 0.0, width = 0.0, least = 1e9, most = -1e9;
     bool centre_of_one = false;
     for (LipTracker& tracker : trackers) {
@@ -581,15 +581,13 @@ TEST(LipTracker, AStartTurnedOnItsSideIsNotTaken) {
   media::VideoFrame frame;
   for (int k = 0; k <= 24; ++k) ASSERT_TRUE(source->Next(&frame)) << "frame " << k;
   LipTracker tracker{TrackerOptions{}};
-  const MouthObservation seen = tracker.Track(cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()));
+  const MouthObservation seen = tracker.Track(MatOf(frame));
   ASSERT_TRUE(seen.searched);
   ASSERT_TRUE(seen.ok);
   EXPECT_NEAR(seen.lips.angle_rad, 0.14, 0.2);
   EXPECT_NEAR(seen.lips.centre_x_px, 81.3, 3.0);
   EXPECT_NEAR(seen.lips.centre_y_px, 114.4, 3.0);
 }
-
-cv::Mat MatOf(media::VideoFrame& frame) { return cv::Mat(frame.height, frame.width, CV_8UC3, frame.pixels.data()); }
 
 // GRID's lbax4n has a shadow under its lower lip that scores as lip: the template's lower
 // edge lies at its foot, by eye 3 px and more below where the lip's colour ends (on frame
