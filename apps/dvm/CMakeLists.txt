@@ -16,10 +16,10 @@ function(dvm_add_command)
   dvm_target_defaults(dvm-${ARG_NAME})
 endfunction()
 
-# --deinterlace, for the commands that read video.
-if(TARGET dvm::media)
+# --deinterlace and --starts, for the commands that read video and track it.
+if(TARGET dvm::tracking)
   add_library(dvm_app_video STATIC video_options.cpp)
-  target_link_libraries(dvm_app_video PUBLIC dvm_app_common dvm::media)
+  target_link_libraries(dvm_app_video PUBLIC dvm_app_common dvm::media dvm::tracking)
   dvm_target_defaults(dvm_app_video)
 endif()
 

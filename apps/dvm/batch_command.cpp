@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
       [&] {
         dvm::pipeline::BuildOptions build;
         build.jobs = options.jobs;
-        dvm::app::ApplyMeasureOptions(options.roi, options.deinterlace, &build.measure);
+        dvm::app::ApplyMeasureOptions(options.measure, &build.measure);
         build.cache_dir = cache_dir;
         build.retry_failed = retry_failed;
         if (!shard_text.empty()) {

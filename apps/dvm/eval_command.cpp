@@ -10,7 +10,8 @@
 #include "pipeline/evaluation_report.h"
 
 int main(int argc, char** argv) {
-  std::string model_path, manifest_path, report_path, cache_dir, roi_text, deinterlace = "frames";
+  std::string model_path, manifest_path, report_path, cache_dir;
+  dvm::app::MeasureCliOptions measure;
   int jobs = 1;
   return dvm::app::RunCommand(
       argc, argv, "eval",
@@ -31,12 +32,11 @@ int main(int argc, char** argv) {
         app.add_option("-j,--jobs", jobs, "recordings measured at once")
             ->check(CLI::Range(1, 256))
             ->capture_default_str();
-        dvm::app::AddRoiOption(app, roi_text);
-        dvm::app::AddDeinterlaceOption(app, deinterlace);
+        dvm::app::AddMeasureOptions(app, measure);
       },
       [&] {
         dvm::pipeline::BuildOptions build;
-        dvm::app::ApplyMeasureOptions(roi_text, deinterlace, &build.measure);
+        dvm::app::ApplyMeasureOptions(measure, &build.measure);
         dvm::media::SilenceLibavLog();
         const auto model = dvm::io::ReadModel(model_path);
         const auto manifest = dvm::pipeline::ReadManifest(manifest_path);

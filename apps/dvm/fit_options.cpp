@@ -37,14 +37,15 @@ void AddTrainOptions(CLI::App& app, TrainCliOptions& options) {
   app.add_option("-j,--jobs", options.jobs, "recordings measured at once; fitter threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  AddRoiOption(app, options.roi);
-  AddDeinterlaceOption(app, options.deinterlace);
+  AddMeasureOptions(app, options.measure);
 }
 
-void AddRoiOption(CLI::App& app, std::string& roi_text) {
-  app.add_option("--roi", roi_text,
+void AddMeasureOptions(CLI::App& app, MeasureCliOptions& options) {
+  app.add_option("--roi", options.roi,
                  "track the mouth in this region (x,y,w,h px) of every video instead of below "
                  "a detected face");
+  AddDeinterlaceOption(app, options.deinterlace);
+  AddStartsOption(app, options.starts);
 }
 
 namespace {
@@ -64,10 +65,10 @@ void ApplyRoi(const std::string& roi_text, pipeline::MeasureOptions* measure) {
 
 }  // namespace
 
-void ApplyMeasureOptions(const std::string& roi_text, const std::string& deinterlace,
-                         pipeline::MeasureOptions* measure) {
-  ApplyRoi(roi_text, measure);
-  measure->deinterlace = DeinterlaceMode(deinterlace);
+void ApplyMeasureOptions(const MeasureCliOptions& options, pipeline::MeasureOptions* measure) {
+  ApplyRoi(options.roi, measure);
+  measure->deinterlace = DeinterlaceMode(options.deinterlace);
+  measure->starts = options.starts;
 }
 
 pipeline::BuildResult BuildAndReport(const std::string& command, const pipeline::Manifest& manifest,

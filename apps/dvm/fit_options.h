@@ -12,6 +12,13 @@
 
 namespace dvm::app {
 
+// How the videos of a manifest are measured: --roi, --deinterlace, --starts.
+struct MeasureCliOptions {
+  std::string roi;
+  std::string deinterlace = "frames";
+  int starts = 1;
+};
+
 struct TrainCliOptions {
   std::string manifest_path;
   std::string output_path;
@@ -21,18 +28,17 @@ struct TrainCliOptions {
   bool joint = true;
   bool strict = false;
   int jobs = 1;
-  std::string roi;
-  std::string deinterlace = "frames";
+  MeasureCliOptions measure;
 };
 
-// --solver, --robust, --joint/--no-joint, --start, --strict, --jobs, --roi, --deinterlace.
+// --solver, --robust, --joint/--no-joint, --start, --strict, --jobs and the measure options.
 void AddTrainOptions(CLI::App& app, TrainCliOptions& options);
 
-// --roi x,y,w,h: where the tracker searches the mouth instead of below a detected face.
-void AddRoiOption(CLI::App& app, std::string& roi_text);
-// Sets how `measure` reads the videos from --roi and --deinterlace; UsageError.
-void ApplyMeasureOptions(const std::string& roi_text, const std::string& deinterlace,
-                         pipeline::MeasureOptions* measure);
+// --roi x,y,w,h (where the tracker searches the mouth instead of below a detected face),
+// --deinterlace and --starts.
+void AddMeasureOptions(CLI::App& app, MeasureCliOptions& options);
+// Sets how `measure` reads and tracks the videos; UsageError.
+void ApplyMeasureOptions(const MeasureCliOptions& options, pipeline::MeasureOptions* measure);
 
 // The exit-status paragraph of --help for train and batch.
 extern const char* const kBadLinesHelp;

@@ -54,12 +54,7 @@ int main(int argc, char** argv) {
                        "68-point landmark annotations)")
             ->check(CLI::IsMember({"tip", "visible"}))
             ->capture_default_str();
-        app.add_option("--starts", options.starts,
-                       "track from this many starts side by side (the face box moved by 2 px "
-                       "each way) and report their mean: steadier where the lips hardly stand "
-                       "out from the skin, at as many times the work")
-            ->check(CLI::Range(1, dvm::tracking::kMaxStarts))
-            ->capture_default_str();
+        dvm::app::AddStartsOption(app, options.starts);
         dvm::app::AddDeinterlaceOption(app, deinterlace);
         app.add_flag("--live", options.source.live,
                      "process a pipe or FIFO as it comes, dropping frames when behind "

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
         const auto manifest = dvm::pipeline::ReadManifest(options.manifest_path);
         dvm::pipeline::BuildOptions build;
         build.jobs = options.jobs;
-        dvm::app::ApplyMeasureOptions(options.roi, options.deinterlace, &build.measure);
+        dvm::app::ApplyMeasureOptions(options.measure, &build.measure);
         const auto built = dvm::app::BuildAndReport("train", manifest, build);
         dvm::app::FitAndWrite("train", options, manifest, built, false);
       });

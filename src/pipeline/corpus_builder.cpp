@@ -249,6 +249,8 @@ std::string MeasureOptions::Fingerprint() const {
          std::to_string(roi.width) + "," + std::to_string(roi.height);
   }
   f += " deinterlace " + std::to_string(static_cast<int>(deinterlace));
+  // Only when not the default, so that the entries measured before --starts keep their key.
+  if (starts != 1) f += " starts " + std::to_string(starts);
   return f;
 }
 
@@ -265,6 +267,7 @@ Measurement MeasureVideo(const ManifestEntry& entry, const MeasureOptions& optio
   track.use_roi = options.use_roi;
   track.roi = options.roi;
   track.source.deinterlace = options.deinterlace;
+  track.starts = options.starts;
   track.keep_frames = true;
   const tracking::TrackVideoResult tracked = tracking::TrackVideo(track);
   if (tracked.frames == 0) throw std::invalid_argument("'" + path + "': the video has no frames");
@@ -302,6 +305,9 @@ bool BuildOptions::IsValid(std::string* why) const {
     return fail("shard must be K/N with 1 <= K <= N");
   }
   if (parameters.empty()) return fail("no mouth parameters to keep");
+  if (measure.starts < 1 || measure.starts > tracking::kMaxStarts) {
+    return fail("starts must be in 1.." + std::to_string(tracking::kMaxStarts));
+  }
   std::string segmenter_why;
   if (!measure.segmenter.IsValid(&segmenter_why)) return fail("segmenter: " + segmenter_why);
   return true;

@@ -66,6 +66,7 @@ struct MeasureOptions {
   // Interlaced video: deinterlaced per frame (default) or per field (twice the frame rate,
   // twice the time resolution of the curves the model learns from), or read as stored.
   media::Deinterlace deinterlace = media::Deinterlace::kFrames;
+  int starts = 1;  // tracks side by side, their mean reported (TrackVideoOptions::starts)
   // What the cache key must include besides the content: version and options.
   std::string Fingerprint() const;
 };

@@ -33,6 +33,15 @@ TEST(Cli, UsageErrorsExitTwoWithOneLine) {
   EXPECT_NE(missing.err.find("--output"), std::string::npos);
   EXPECT_EQ(RunDvm("synth --bogus -o x.csv", dir.path().string()).exit_code, 2);
   EXPECT_EQ(RunDvm("", dir.path().string()).exit_code, 2);
+  // --starts is checked the same way wherever video is tracked.
+  if (std::filesystem::exists(std::string(DVM_BIN_DIR) + "/dvm-batch")) {
+    for (const char* command : {"track in.mp4 -o t.csv", "train m.tsv -o m.json", "batch m.tsv -o m.json --cache c",
+                                "eval --model m.json m.tsv"}) {
+      const auto many = RunDvm(std::string(command) + " --starts 10", dir.path().string());
+      EXPECT_EQ(many.exit_code, 2) << command;
+      EXPECT_NE(many.err.find("--starts"), std::string::npos) << command << ": " << many.err;
+    }
+  }
 }
 
 TEST(Cli, BadInputExitsOneNamingTheFileAndWritesNothing) {

@@ -11,12 +11,14 @@
 #include "audio/audio_source.h"
 #include "fit/staged_fitter.h"
 #include "io/atomic_file.h"
+#include "io/curve_csv.h"
 #include "io/model_json.h"
 #include "media/video_writer.h"
 #include "pair_corpus.h"
 #include "pipeline/corpus_builder.h"
 #include "render/corpus_renderer.h"
 #include "render/face_scene.h"
+#include "tracking/track_video.h"
 
 namespace dvm::pipeline {
 namespace {
@@ -301,6 +303,38 @@ TEST_F(VideoCorpus, AChangedVideoIsMeasuredAgainAndAFailureIsCached) {
   }
   EXPECT_EQ(BuildCorpus(ReadManifest(d + "/changing.tsv"), options).failed, 1);
   EXPECT_EQ(FilesNamed(options.cache_dir, "failure.txt"), 1u);
+}
+
+// Tracks from several starts (--starts) reach the measuring, and are cached apart from
+// the single start's; the single start's key is as it was before there were starts.
+TEST_F(VideoCorpus, SeveralStartsAreMeasuredWithTheirMeanAndCachedApart) {
+  const pipeline::Manifest manifest = ReadManifest(ManifestPath());
+  const ManifestEntry& entry = manifest.entries.front();
+  MeasureOptions three;
+  three.starts = 3;
+  EXPECT_EQ(MeasureOptions{}.Fingerprint().find("starts"), std::string::npos);
+  EXPECT_NE(three.Fingerprint(), MeasureOptions{}.Fingerprint());
+
+  tracking::TrackVideoOptions track;
+  track.input = entry.video_path;
+  track.starts = 3;
+  const std::string mean_track = io::FormatTrack(tracking::TrackVideo(track).track);
+  EXPECT_EQ(MeasureVideo(entry, three).track_csv, mean_track);
+  EXPECT_NE(MeasureVideo(entry, {}).track_csv, mean_track);
+
+  dvm::testing::TempDir cache;
+  BuildOptions one_start;
+  one_start.cache_dir = cache.path().string();
+  BuildOptions three_starts = one_start;
+  three_starts.measure = three;
+  EXPECT_EQ(BuildCorpus(manifest, one_start).measured, 3);
+  EXPECT_EQ(BuildCorpus(manifest, three_starts).measured, 3);
+  EXPECT_EQ(BuildCorpus(manifest, one_start).measured, 0);
+  EXPECT_EQ(BuildCorpus(manifest, three_starts).measured, 0);
+
+  BuildOptions ten = one_start;
+  ten.measure.starts = tracking::kMaxStarts + 1;
+  EXPECT_FALSE(ten.IsValid(nullptr));
 }
 
 }  // namespace
