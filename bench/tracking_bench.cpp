@@ -1,4 +1,4 @@
-// bench_tracking [--accuracy] [--interlaced] [--speed] [--live] [--frames N] [--seeds N]
+// bench_tracking [--accuracy] [--interlaced] [--speed] [--live] [--frames N] [--seeds N] [--starts N]
 // bench_tracking --dump WIDTH splines|ellipses NOISE BLUR DIR   (one case, frame by frame;
 //                seed 11, or DVM_BENCH_SEED)
 //
@@ -9,7 +9,8 @@
 // drawn mouths at 50 frames/s woven by ffmpeg (tinterlace) into half as many interlaced
 // frames, read as stored, deinterlaced one frame per frame and one per field.
 // Speed: every GRID clip, `ffmpeg -threads 1 -i … -f null -` against `TrackVideo`
-// (decode + track + CSV write, one decoding thread) in the same run, best of 3 each.
+// (decode + track + CSV write, one decoding thread) in the same run, best of 2 each;
+// --starts N tracks from N starts (TrackVideoOptions::starts, `dvm track --starts`).
 // Live: a GRID clip fed into a FIFO by `ffmpeg -re` as y4m, tracked in live mode: work per
 // frame and drops. Memory: peak RSS after a 3 s clip and after the same clip looped 40×.
 // With no option all parts run. For looking closer at the renders table:
@@ -337,7 +338,7 @@ std::string Looped(const fs::path& dir, const fs::path& clip, int times) {
   return out;
 }
 
-void Speed(const fs::path& dir) {
+void Speed(const fs::path& dir, int starts) {
   const fs::path grid = fs::path(DVM_SHARED_MEDIA) / "grid";
   if (!fs::exists(grid)) {
     std::printf("speed: no GRID clips at %s\n\n", grid.c_str());
@@ -349,7 +350,7 @@ void Speed(const fs::path& dir) {
   }
   std::sort(clips.begin(), clips.end());
   std::printf("speed on GRID 360x288 (each clip looped 10x and re-encoded as MPEG-1, one decoding "
-              "thread, best of 2 runs)\n");
+              "thread, best of 2 runs; %d start%s)\n", starts, starts == 1 ? "" : "s");
   std::printf("%-22s %7s | %10s %10s | %9s %9s %6s | %5s\n", "clip", "frames", "decode fps", "track fps",
               "mean ms", "max ms", "ratio", "lost");
   long all_frames = 0;
@@ -367,6 +368,7 @@ void Speed(const fs::path& dir) {
       options.input = clip.string();
       options.track_path = (dir / "speed.csv").string();
       options.keep_frames = false;
+      options.starts = starts;
       const auto start = std::chrono::steady_clock::now();
       const auto result = dvm::tracking::TrackVideo(options);
       const double t = Seconds(start);
@@ -443,7 +445,7 @@ int main(int argc, char** argv) {
   bool accuracy = false, interlaced = false, speed = false, live = false;
   std::string dump_dir;
   Case dump_case{};
-  int frames = 150, seeds = 3;
+  int frames = 150, seeds = 3, starts = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--accuracy") accuracy = true;
@@ -452,6 +454,7 @@ int main(int argc, char** argv) {
     else if (a == "--live") live = true;
     else if (a == "--frames" && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
+    else if (a == "--starts" && i + 1 < argc) starts = std::clamp(std::atoi(argv[++i]), 1, dvm::tracking::kMaxStarts);
     else if (a == "--dump" && i + 5 < argc) {
       dump_case.width_px = std::atof(argv[++i]);
       dump_case.style = std::string(argv[++i]) == "ellipses" ? DrawStyle::kEllipses : DrawStyle::kSplines;
@@ -461,7 +464,7 @@ int main(int argc, char** argv) {
     }
     else {
       std::fprintf(stderr, "usage: bench_tracking [--accuracy] [--interlaced] [--speed] [--live] [--frames N] "
-                   "[--seeds N]\n");
+                   "[--seeds N] [--starts N]\n");
       return 2;
     }
   }
@@ -476,7 +479,7 @@ int main(int argc, char** argv) {
   interlaced = interlaced || accuracy;
   char pattern[] = "/tmp/dvm_bench_tracking_XXXXXX";
   const fs::path dir = mkdtemp(pattern);
-  if (speed) Speed(dir);
+  if (speed) Speed(dir, starts);
   if (live) LiveAndMemory(dir);
   if (accuracy) Accuracy(dir, frames, seeds);
   if (interlaced) InterlacedAccuracy(dir, frames, seeds);

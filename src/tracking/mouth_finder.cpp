@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -69,6 +70,15 @@ ColourSamples Samples(std::vector<cv::Vec3d> upper_lip, std::vector<cv::Vec3d> l
   return samples;
 }
 
+bool SamePixels(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  const size_t row_bytes = a.cols * a.elemSize();
+  for (int y = 0; y < a.rows; ++y) {
+    if (std::memcmp(a.ptr(y), b.ptr(y), row_bytes) != 0) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string DefaultFaceCascadePath() {
@@ -83,6 +93,15 @@ MouthFinder::MouthFinder(const std::string& cascade_path) {
 }
 
 std::optional<cv::Rect> MouthFinder::FindFace(const cv::Mat& gray) {
+  CV_Assert(gray.type() == CV_8UC1);
+  if (!SamePixels(gray, last_->gray)) {
+    last_->face = DetectFace(gray);
+    gray.copyTo(last_->gray);
+  }
+  return last_->face;
+}
+
+std::optional<cv::Rect> MouthFinder::DetectFace(const cv::Mat& gray) {
   std::vector<cv::Rect> faces;
   const int smallest = std::max(24, std::min(gray.cols, gray.rows) / 6);
   cascade_.detectMultiScale(gray, faces, 1.1, 4, 0, cv::Size(smallest, smallest));

@@ -9,6 +9,7 @@
 //   std::optional<cv::Rect> face = finder.FindFace(gray);
 //   std::optional<MouthStart> start = finder.FindMouth(bgr, finder.MouthRegion(*face));
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -28,12 +29,16 @@ struct MouthStart {
   ColourSamples samples;   // blob pixels as lips, the region around it as skin
 };
 
+// Copies share the loaded cascade and the last face found (FindFace), so a copy is cheap
+// and the trackers that hold copies (the starts of one video, TrackVideoOptions::starts)
+// find a frame's face once between them; use a finder and its copies from one thread.
 class MouthFinder {
  public:
   // Throws std::runtime_error naming the file when the cascade cannot be loaded.
   explicit MouthFinder(const std::string& cascade_path = DefaultFaceCascadePath());
 
-  // The largest frontal face in an 8-bit gray frame, if any.
+  // The largest frontal face in an 8-bit gray frame, if any. Asked again of the same
+  // pixels (by this finder or a copy), it answers from the last call.
   std::optional<cv::Rect> FindFace(const cv::Mat& gray);
   // The part of a face box where the mouth lies.
   static cv::Rect MouthRegion(const cv::Rect& face, const cv::Size& frame);
@@ -47,7 +52,14 @@ class MouthFinder {
   static MouthStart GuessFromFace(const cv::Mat& bgr, const cv::Rect& face);
 
  private:
-  cv::CascadeClassifier cascade_;
+  std::optional<cv::Rect> DetectFace(const cv::Mat& gray);
+
+  struct LastFace {
+    cv::Mat gray;
+    std::optional<cv::Rect> face;
+  };
+  cv::CascadeClassifier cascade_;  // copies share the loaded cascade (cv::Ptr inside)
+  std::shared_ptr<LastFace> last_ = std::make_shared<LastFace>();
 };
 
 }  // namespace dvm::tracking

@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include <opencv2/core.hpp>
+#include <filesystem>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "media/video_reader.h"
 #include "tracking/drawn_mouth.h"
 
 namespace dvm::tracking {
@@ -46,6 +50,35 @@ TEST(MouthFinder, GuessFromFaceLeavesAPartedMouthsGapOutOfTheLipColours) {
     if (Luma(cv::Vec3d(lip.at<double>(r, 0), lip.at<double>(r, 1), lip.at<double>(r, 2))) < dark) ++gap_samples;
   }
   EXPECT_EQ(gap_samples, 0) << "of " << lip.rows << " lip samples";
+}
+
+// Copies of a finder (the starts of one video) share its last face: asked of the same
+// pixels, a copy answers as the finder did; asked of other pixels (the frame moved 12 px
+// right), it finds that frame's face, and the finder, asked of the first frame again,
+// finds the first face again.
+TEST(MouthFinder, CopiesShareTheLastFaceOnlyForTheSamePixels) {
+  const std::filesystem::path clip = std::filesystem::path(DVM_SHARED_MEDIA) / "grid" / "lbax4n.mpg";
+  if (!std::filesystem::exists(clip)) GTEST_SKIP() << "no shared media at " << clip;
+  media::FrameSourceOptions options;
+  options.format = media::PixelFormat::kGray8;
+  auto source = media::OpenFrameSource(clip.string(), options);
+  media::VideoFrame frame;
+  ASSERT_TRUE(source->Next(&frame));
+  const cv::Mat gray = cv::Mat(frame.height, frame.width, CV_8UC1, frame.pixels.data()).clone();
+  cv::Mat moved;
+  const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 12, 0, 1, 0);
+  cv::warpAffine(gray, moved, shift, gray.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+
+  MouthFinder finder;
+  const std::optional<cv::Rect> face = finder.FindFace(gray);
+  ASSERT_TRUE(face);
+  MouthFinder copy = finder;
+  EXPECT_EQ(copy.FindFace(gray.clone()), face);
+  const std::optional<cv::Rect> moved_face = copy.FindFace(moved);
+  ASSERT_TRUE(moved_face);
+  EXPECT_EQ(moved_face, MouthFinder().FindFace(moved));
+  EXPECT_NEAR(moved_face->x, face->x + 12, 4);
+  EXPECT_EQ(finder.FindFace(gray), face);
 }
 
 }  // namespace

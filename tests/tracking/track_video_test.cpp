@@ -628,7 +628,9 @@ TEST(LipTracker, TeethAboveAFitSlidOntoTheLowerLipOpenTheMouth) {
   for (int k = 0; k <= 44 && source->Next(&frame); ++k) {
     const MouthObservation seen = tracker.Track(MatOf(frame));
     ASSERT_TRUE(seen.ok) << "frame " << k;
-    if (k >= 41) EXPECT_GT(seen.measures.opening_px, 2.0) << "frame " << k;
+    if (k >= 41) {
+      EXPECT_GT(seen.measures.opening_px, 2.0) << "frame " << k;
+    }
   }
 }
 
