@@ -139,10 +139,10 @@ bool TrackerOptions::IsValid(std::string* why) const {
   return fit.IsValid(why);
 }
 
-LipTracker::LipTracker(TrackerOptions options) : LipTracker(options, MouthFinder(options.cascade_path)) {}
-
-LipTracker::LipTracker(TrackerOptions options, const MouthFinder& finder)
-    : options_(std::move(options)), finder_(finder), fitter_(options_.fit) {
+LipTracker::LipTracker(TrackerOptions options)
+    : options_(std::move(options)),
+      finder_(MouthFinder::ForThisThread(options_.cascade_path)),
+      fitter_(options_.fit) {
   std::string why;
   if (!options_.IsValid(&why)) throw std::invalid_argument("tracker options: " + why);
 }

@@ -91,11 +91,9 @@ struct MouthObservation {
 
 class LipTracker {
  public:
-  // Loads the face cascade from options.cascade_path.
+  // Searches with this thread's finder for options.cascade_path (MouthFinder::ForThisThread:
+  // the trackers of a thread share the loaded cascade and find a frame's face once).
   explicit LipTracker(TrackerOptions options);
-  // Searches with a copy of `finder` (its cascade and last face shared, see MouthFinder);
-  // options.cascade_path is not read.
-  LipTracker(TrackerOptions options, const MouthFinder& finder);
 
   // Tracks the next frame (CV_8UC3 BGR, frames in order).
   MouthObservation Track(const cv::Mat& bgr);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -90,6 +91,13 @@ MouthFinder::MouthFinder(const std::string& cascade_path) {
     throw std::runtime_error("cannot load the face cascade '" + cascade_path +
                              "' (Debian package opencv-data)");
   }
+}
+
+MouthFinder MouthFinder::ForThisThread(const std::string& cascade_path) {
+  thread_local std::map<std::string, MouthFinder> loaded;
+  auto it = loaded.find(cascade_path);
+  if (it == loaded.end()) it = loaded.emplace(cascade_path, MouthFinder(cascade_path)).first;
+  return it->second;
 }
 
 std::optional<cv::Rect> MouthFinder::FindFace(const cv::Mat& gray) {

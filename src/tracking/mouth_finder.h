@@ -36,6 +36,9 @@ class MouthFinder {
  public:
   // Throws std::runtime_error naming the file when the cascade cannot be loaded.
   explicit MouthFinder(const std::string& cascade_path = DefaultFaceCascadePath());
+  // A copy of this thread's finder for the cascade, loaded on the thread's first call (the
+  // cascade takes 20 ms to load, as long as tracking 40 GRID frames). Throws as above.
+  static MouthFinder ForThisThread(const std::string& cascade_path = DefaultFaceCascadePath());
 
   // The largest frontal face in an 8-bit gray frame, if any. Asked again of the same
   // pixels (by this finder or a copy), it answers from the last call.

@@ -228,12 +228,11 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
   if (options.use_roi) {
     tracker_options.roi = cv::Rect(options.roi.x, options.roi.y, options.roi.width, options.roi.height);
   }
-  // One cascade for all the starts, each frame's face found once between them.
-  const MouthFinder finder(tracker_options.cascade_path);
+  // The starts share this thread's face cascade, and find each frame's face once.
   std::vector<LipTracker> trackers;
   for (int k = 0; k < options.starts; ++k) {
     tracker_options.start_offset_px = kStartOffsets[static_cast<size_t>(k)];
-    trackers.emplace_back(tracker_options, finder);
+    trackers.emplace_back(tracker_options);
   }
   TrackCsvStream csv(options.track_path);
   OverlayStream overlay(options.overlay_path, options.overlay_crf, *source);
