@@ -1,5 +1,7 @@
 // Start-up is part of speed: every dvm run pays it. Times whole processes of `dvm help`
-// and `dvm synth` of a short utterance (target: under 100 ms each), median of N runs.
+// and `dvm synth` of a short utterance (target: under 100 ms each), median of N runs; and
+// `dvm track --help` and `dvm batch --help`, the loading of the video commands' libraries
+// (OpenCV, FFmpeg: 150 and more shared libraries), which every tracked video's process pays.
 //
 //   build/bin/bench_startup [--runs N]
 
@@ -69,6 +71,8 @@ int main(int argc, char** argv) {
       {"dvm help", {dvm, "help"}},
       {"dvm synth (2 syllables)", {dvm, "synth", "--pinyin", "ni3 hao3", "-o", out}},
       {"dvm synth --help", {dvm, "synth", "--help"}},
+      {"dvm track --help", {dvm, "track", "--help"}},
+      {"dvm batch --help", {dvm, "batch", "--help"}},
   };
   std::printf("start-up benchmark: whole processes, median and max of %d runs (target < 100 ms)\n", runs);
   std::printf("%-26s %10s %10s %14s\n", "command", "median ms", "max ms", "vs target");

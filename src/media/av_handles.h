@@ -3,9 +3,10 @@
 
 #include <memory>
 
+#include "media/avfilter_library.h"
+
 extern "C" {
 #include <libavcodec/avcodec.h>
-#include <libavfilter/avfilter.h>
 #include <libavformat/avformat.h>
 #include <libavutil/frame.h>
 }
@@ -17,7 +18,8 @@ struct AvDeleter {
   void operator()(AVCodecContext* context) const { avcodec_free_context(&context); }
   void operator()(AVPacket* packet) const { av_packet_free(&packet); }
   void operator()(AVFrame* frame) const { av_frame_free(&frame); }
-  void operator()(AVFilterGraph* graph) const { avfilter_graph_free(&graph); }  // and its filters
+  // And its filters; a graph exists only once the library is loaded.
+  void operator()(AVFilterGraph* graph) const { AvFilter().graph_free(&graph); }
 };
 
 using InputFormatPtr = std::unique_ptr<AVFormatContext, AvDeleter>;

@@ -6,11 +6,7 @@
 #include <string>
 
 #include "media/av_error.h"
-
-extern "C" {
-#include <libavfilter/buffersink.h>
-#include <libavfilter/buffersrc.h>
-}
+#include "media/avfilter_library.h"
 
 namespace dvm::media {
 
@@ -46,7 +42,8 @@ void Deinterlacer::Free() {
 
 void Deinterlacer::Build(const AVFrame* frame, AVRational time_base) {
   Free();
-  graph_.reset(avfilter_graph_alloc());
+  const AvFilterLibrary& avfilter = AvFilter();
+  graph_.reset(avfilter.graph_alloc());
   if (!graph_) throw std::runtime_error("out of memory setting up the deinterlacer");
   // One thread, like the decoder: timings compare with `ffmpeg -threads 1`.
   graph_->nb_threads = 1;
@@ -58,21 +55,21 @@ void Deinterlacer::Build(const AVFrame* frame, AVRational time_base) {
       std::to_string(aspect.den);
   const std::string what = "cannot set up the deinterlacer (bwdif) for " + std::to_string(frame->width) + "×" +
                            std::to_string(frame->height) + " frames";
-  ThrowIfAvError(avfilter_graph_create_filter(&source_, avfilter_get_by_name("buffer"), "in",
+  ThrowIfAvError(avfilter.graph_create_filter(&source_, avfilter.get_by_name("buffer"), "in",
                                               source_args.c_str(), nullptr, graph_.get()),
                  what);
   AVFilterContext* bwdif = nullptr;
   const char* bwdif_args = rate_ == Rate::kFields ? "mode=send_field:parity=auto:deint=interlaced"
                                                   : "mode=send_frame:parity=auto:deint=interlaced";
-  ThrowIfAvError(avfilter_graph_create_filter(&bwdif, avfilter_get_by_name("bwdif"), "deinterlace",
+  ThrowIfAvError(avfilter.graph_create_filter(&bwdif, avfilter.get_by_name("bwdif"), "deinterlace",
                                               bwdif_args, nullptr, graph_.get()),
                  what);
-  ThrowIfAvError(avfilter_graph_create_filter(&sink_, avfilter_get_by_name("buffersink"), "out", nullptr,
+  ThrowIfAvError(avfilter.graph_create_filter(&sink_, avfilter.get_by_name("buffersink"), "out", nullptr,
                                               nullptr, graph_.get()),
                  what);
-  ThrowIfAvError(avfilter_link(source_, 0, bwdif, 0), what);
-  ThrowIfAvError(avfilter_link(bwdif, 0, sink_, 0), what);
-  ThrowIfAvError(avfilter_graph_config(graph_.get(), nullptr), what);
+  ThrowIfAvError(avfilter.link(source_, 0, bwdif, 0), what);
+  ThrowIfAvError(avfilter.link(bwdif, 0, sink_, 0), what);
+  ThrowIfAvError(avfilter.graph_config(graph_.get(), nullptr), what);
   width_ = frame->width;
   height_ = frame->height;
   format_ = frame->format;
@@ -80,11 +77,11 @@ void Deinterlacer::Build(const AVFrame* frame, AVRational time_base) {
 
 void Deinterlacer::Drain() {
   if (!graph_) return;
-  ThrowIfAvError(av_buffersrc_add_frame_flags(source_, nullptr, 0), "cannot flush the deinterlacer");
+  ThrowIfAvError(AvFilter().buffersrc_add_frame_flags(source_, nullptr, 0), "cannot flush the deinterlacer");
   while (true) {
     FramePtr frame(av_frame_alloc());
     if (!frame) throw std::runtime_error("out of memory deinterlacing");
-    if (av_buffersink_get_frame(sink_, frame.get()) < 0) break;
+    if (AvFilter().buffersink_get_frame(sink_, frame.get()) < 0) break;
     ready_.push_back(std::move(frame));
   }
 }
@@ -96,7 +93,7 @@ void Deinterlacer::Send(AVFrame* frame, AVRational time_base, long index, double
   }
   // Filters copy `opaque` to what they make of a frame.
   frame->opaque = reinterpret_cast<void*>(static_cast<intptr_t>(index));
-  ThrowIfAvError(av_buffersrc_add_frame_flags(source_, frame, AV_BUFFERSRC_FLAG_KEEP_REF),
+  ThrowIfAvError(AvFilter().buffersrc_add_frame_flags(source_, frame, AV_BUFFERSRC_FLAG_KEEP_REF),
                  "cannot deinterlace a frame");
   sent_.push_back({index, time_ms, 0});
   sent_any_ = true;
@@ -112,7 +109,7 @@ bool Deinterlacer::Receive(AVFrame* out, long* index, double* time_ms, double fr
   if (!ready_.empty()) {
     av_frame_move_ref(out, ready_.front().get());
     ready_.pop_front();
-  } else if (sink_ == nullptr || av_buffersink_get_frame(sink_, out) < 0) {
+  } else if (sink_ == nullptr || AvFilter().buffersink_get_frame(sink_, out) < 0) {
     return false;
   }
   const long from_index = static_cast<long>(reinterpret_cast<intptr_t>(out->opaque));

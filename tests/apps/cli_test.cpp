@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "../io/temp_dir.h"
@@ -112,6 +113,35 @@ TEST(Cli, TrackingACloseUpWithoutAFaceSuggestsTheRoi) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("no mouth found"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("lost"), std::string::npos) << r.err;
+}
+
+// libavfilter (the deinterlacer, with the 27 libraries Debian's brings) is loaded only
+// when a video turns out to be interlaced: a progressive one is tracked without it.
+TEST(Cli, TrackingLoadsTheDeinterlacerOnlyForInterlacedVideo) {
+  for (const char* program : {"/dvm-render", "/dvm-track"}) {
+    if (!std::filesystem::exists(std::string(DVM_BIN_DIR) + program)) GTEST_SKIP();
+  }
+  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  testing::TempDir dir;
+  const std::string progressive = dir.File("progressive.mp4");
+  const std::string interlaced = dir.File("interlaced.mp4");
+  auto r = RunDvm("render --pinyin a1 --size 320x240 --mouth-width-px 60 -o " + progressive + " --truth " +
+                      dir.File("truth.csv"),
+                  dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string weave = "ffmpeg -nostdin -v error -y -i '" + progressive +
+                            "' -vf tinterlace=mode=interleave_top -flags +ildct+ilme -c:v libx264 '" + interlaced + "'";
+  ASSERT_EQ(std::system(weave.c_str()), 0) << weave;
+  setenv("LD_DEBUG", "libs", 1);  // the dynamic loader names every library it loads on stderr
+  const auto as_is = RunDvm("track " + progressive + " -o " + dir.File("p.csv"), dir.path().string());
+  const auto woven = RunDvm("track " + interlaced + " -o " + dir.File("i.csv"), dir.path().string());
+  unsetenv("LD_DEBUG");
+  ASSERT_EQ(as_is.exit_code, 0) << as_is.err;
+  ASSERT_EQ(woven.exit_code, 0) << woven.err;
+  EXPECT_NE(as_is.err.find("libavcodec.so"), std::string::npos);  // the loader did speak
+  EXPECT_EQ(as_is.err.find("libavfilter.so"), std::string::npos);
+  EXPECT_NE(woven.err.find("libavfilter.so"), std::string::npos);
+  EXPECT_NE(woven.err.find("deinterlaced (bwdif)"), std::string::npos);
 }
 
 }  // namespace
