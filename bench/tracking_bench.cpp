@@ -10,7 +10,8 @@
 // frames, read as stored, deinterlaced one frame per frame and one per field.
 // Speed: every GRID clip, `ffmpeg -threads 1 -i … -f null -` against `TrackVideo`
 // (decode + track + CSV write, one decoding thread) in the same run, best of 2 each;
-// --starts N tracks from N starts (TrackVideoOptions::starts, `dvm track --starts`).
+// --starts N tracks from N starts (TrackVideoOptions::starts, `dvm track --starts`), here
+// and in the live stream.
 // Live: a GRID clip fed into a FIFO by `ffmpeg -re` as y4m, tracked in live mode: work per
 // frame and drops. Memory: peak RSS after a 3 s clip and after the same clip looped 40×.
 // With no option all parts run. For looking closer at the renders table:
@@ -394,7 +395,7 @@ void Speed(const fs::path& dir, int starts) {
               "mouth)\n\n");
 }
 
-void LiveAndMemory(const fs::path& dir) {
+void LiveAndMemory(const fs::path& dir, int starts) {
   const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "grid" / "bbaf2n.mpg";
   if (!fs::exists(clip)) {
     std::printf("live/memory: no GRID clip at %s\n\n", clip.c_str());
@@ -410,11 +411,12 @@ void LiveAndMemory(const fs::path& dir) {
       options.input = fifo.string();
       options.source.live = true;
       options.keep_frames = false;
+      options.starts = starts;
       const auto result = dvm::tracking::TrackVideo(options);
-      std::printf("live 25 fps stream (ffmpeg -re → FIFO, y4m): %ld frames tracked, %ld dropped, %ld lost; "
-                  "work per frame mean %.3f ms, max %.3f ms (target < 5 ms); with the first frame's search "
-                  "for the face, max %.3f ms\n",
-                  result.frames, result.source.frames_dropped, result.lost_frames, result.mean_work_ms,
+      std::printf("live 25 fps stream (ffmpeg -re → FIFO, y4m; %d start%s): %ld frames tracked, %ld dropped, "
+                  "%ld lost; work per frame mean %.3f ms, max %.3f ms (target < 5 ms); with the first frame's "
+                  "search for the face, max %.3f ms\n",
+                  starts, starts == 1 ? "" : "s", result.frames, result.source.frames_dropped, result.lost_frames, result.mean_work_ms,
                   result.max_fit_work_ms, result.max_work_ms);
     }
   }
@@ -480,7 +482,7 @@ int main(int argc, char** argv) {
   char pattern[] = "/tmp/dvm_bench_tracking_XXXXXX";
   const fs::path dir = mkdtemp(pattern);
   if (speed) Speed(dir, starts);
-  if (live) LiveAndMemory(dir);
+  if (live) LiveAndMemory(dir, starts);
   if (accuracy) Accuracy(dir, frames, seeds);
   if (interlaced) InterlacedAccuracy(dir, frames, seeds);
   if (accuracy) RenderedAccuracy(dir, frames, seeds);
