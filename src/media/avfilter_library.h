@@ -3,7 +3,7 @@
 // library loaded (dlopen) the first time a video turns out to be interlaced. Debian's
 // libavfilter brings 27 shared libraries of its own (speech recognition, text shaping,
 // Vulkan …) that no progressive video needs; linked in, they made every `dvm track`,
-// `dvm train` and `dvm batch` process start 1.6 times slower.
+// `dvm train` and `dvm batch` process start about 1.5 times slower (100 ms against 68).
 //
 //   const AvFilterLibrary& avfilter = AvFilter();   // throws if it cannot be loaded
 //   AVFilterGraph* graph = avfilter.graph_alloc();
