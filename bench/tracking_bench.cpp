@@ -1,4 +1,5 @@
 // bench_tracking [--accuracy] [--interlaced] [--speed] [--live] [--frames N] [--seeds N] [--starts N]
+//                [--threads N]
 // bench_tracking --dump WIDTH splines|ellipses NOISE BLUR DIR   (one case, frame by frame;
 //                seed 11, or DVM_BENCH_SEED)
 //
@@ -11,7 +12,7 @@
 // Speed: every GRID clip, `ffmpeg -threads 1 -i … -f null -` against `TrackVideo`
 // (decode + track + CSV write, one decoding thread) in the same run, best of 2 each;
 // --starts N tracks from N starts (TrackVideoOptions::starts, `dvm track --starts`), here
-// and in the live stream.
+// and in the live stream, on --threads N threads (default 1).
 // Live: a GRID clip fed into a FIFO by `ffmpeg -re` as y4m, tracked in live mode: work per
 // frame and drops. Memory: peak RSS after a 3 s clip and after the same clip looped 40×.
 // With no option all parts run. For looking closer at the renders table:
@@ -339,7 +340,7 @@ std::string Looped(const fs::path& dir, const fs::path& clip, int times) {
   return out;
 }
 
-void Speed(const fs::path& dir, int starts) {
+void Speed(const fs::path& dir, int starts, int threads) {
   const fs::path grid = fs::path(DVM_SHARED_MEDIA) / "grid";
   if (!fs::exists(grid)) {
     std::printf("speed: no GRID clips at %s\n\n", grid.c_str());
@@ -351,7 +352,8 @@ void Speed(const fs::path& dir, int starts) {
   }
   std::sort(clips.begin(), clips.end());
   std::printf("speed on GRID 360x288 (each clip looped 10x and re-encoded as MPEG-1, one decoding "
-              "thread, best of 2 runs; %d start%s)\n", starts, starts == 1 ? "" : "s");
+              "thread, best of 2 runs; %d start%s on %d thread%s)\n", starts, starts == 1 ? "" : "s", threads,
+              threads == 1 ? "" : "s");
   std::printf("%-22s %7s | %10s %10s | %9s %9s %6s | %5s\n", "clip", "frames", "decode fps", "track fps",
               "mean ms", "max ms", "ratio", "lost");
   long all_frames = 0;
@@ -370,6 +372,7 @@ void Speed(const fs::path& dir, int starts) {
       options.track_path = (dir / "speed.csv").string();
       options.keep_frames = false;
       options.starts = starts;
+      options.threads = threads;
       const auto start = std::chrono::steady_clock::now();
       const auto result = dvm::tracking::TrackVideo(options);
       const double t = Seconds(start);
@@ -395,7 +398,7 @@ void Speed(const fs::path& dir, int starts) {
               "mouth)\n\n");
 }
 
-void LiveAndMemory(const fs::path& dir, int starts) {
+void LiveAndMemory(const fs::path& dir, int starts, int threads) {
   const fs::path clip = fs::path(DVM_SHARED_MEDIA) / "grid" / "bbaf2n.mpg";
   if (!fs::exists(clip)) {
     std::printf("live/memory: no GRID clip at %s\n\n", clip.c_str());
@@ -412,12 +415,14 @@ void LiveAndMemory(const fs::path& dir, int starts) {
       options.source.live = true;
       options.keep_frames = false;
       options.starts = starts;
+      options.threads = threads;
       const auto result = dvm::tracking::TrackVideo(options);
-      std::printf("live 25 fps stream (ffmpeg -re → FIFO, y4m; %d start%s): %ld frames tracked, %ld dropped, "
-                  "%ld lost; work per frame mean %.3f ms, max %.3f ms (target < 5 ms); with the first frame's "
-                  "search for the face, max %.3f ms\n",
-                  starts, starts == 1 ? "" : "s", result.frames, result.source.frames_dropped, result.lost_frames, result.mean_work_ms,
-                  result.max_fit_work_ms, result.max_work_ms);
+      std::printf("live 25 fps stream (ffmpeg -re → FIFO, y4m; %d start%s, %d thread%s): %ld frames tracked, "
+                  "%ld dropped, %ld lost; work per frame mean %.3f ms, max %.3f ms (target < 5 ms); with the first "
+                  "frame's search for the face, max %.3f ms\n",
+                  starts, starts == 1 ? "" : "s", threads, threads == 1 ? "" : "s", result.frames,
+                  result.source.frames_dropped, result.lost_frames, result.mean_work_ms, result.max_fit_work_ms,
+                  result.max_work_ms);
     }
   }
   // Memory: peak RSS after a 3 s clip, then after the same clip looped 40× (2 min).
@@ -447,7 +452,7 @@ int main(int argc, char** argv) {
   bool accuracy = false, interlaced = false, speed = false, live = false;
   std::string dump_dir;
   Case dump_case{};
-  int frames = 150, seeds = 3, starts = 1;
+  int frames = 150, seeds = 3, starts = 1, threads = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--accuracy") accuracy = true;
@@ -457,6 +462,7 @@ int main(int argc, char** argv) {
     else if (a == "--frames" && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
     else if (a == "--starts" && i + 1 < argc) starts = std::clamp(std::atoi(argv[++i]), 1, dvm::tracking::kMaxStarts);
+    else if (a == "--threads" && i + 1 < argc) threads = std::clamp(std::atoi(argv[++i]), 1, dvm::tracking::kMaxStarts);
     else if (a == "--dump" && i + 5 < argc) {
       dump_case.width_px = std::atof(argv[++i]);
       dump_case.style = std::string(argv[++i]) == "ellipses" ? DrawStyle::kEllipses : DrawStyle::kSplines;
@@ -466,7 +472,7 @@ int main(int argc, char** argv) {
     }
     else {
       std::fprintf(stderr, "usage: bench_tracking [--accuracy] [--interlaced] [--speed] [--live] [--frames N] "
-                   "[--seeds N] [--starts N]\n");
+                   "[--seeds N] [--starts N] [--threads N]\n");
       return 2;
     }
   }
@@ -481,8 +487,8 @@ int main(int argc, char** argv) {
   interlaced = interlaced || accuracy;
   char pattern[] = "/tmp/dvm_bench_tracking_XXXXXX";
   const fs::path dir = mkdtemp(pattern);
-  if (speed) Speed(dir, starts);
-  if (live) LiveAndMemory(dir, starts);
+  if (speed) Speed(dir, starts, threads);
+  if (live) LiveAndMemory(dir, starts, threads);
   if (accuracy) Accuracy(dir, frames, seeds);
   if (interlaced) InterlacedAccuracy(dir, frames, seeds);
   if (accuracy) RenderedAccuracy(dir, frames, seeds);

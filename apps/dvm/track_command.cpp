@@ -1,5 +1,5 @@
-// dvm track INPUT -o track.csv [--overlay overlay.mp4] [--roi x,y,w,h] [--starts N] [--deinterlace M] [--live]
-//           [--size WxH] [--fps N]
+// dvm track INPUT -o track.csv [--overlay overlay.mp4] [--roi x,y,w,h] [--starts N] [--threads N]
+//           [--deinterlace M] [--live] [--size WxH] [--fps N]
 
 #include <cstdio>
 #include <iostream>
@@ -55,6 +55,11 @@ int main(int argc, char** argv) {
             ->check(CLI::IsMember({"tip", "visible"}))
             ->capture_default_str();
         dvm::app::AddStartsOption(app, options.starts);
+        app.add_option("--threads", options.threads,
+                       "run the starts on up to this many threads (the track is the same; "
+                       "default one core)")
+            ->check(CLI::Range(1, dvm::tracking::kMaxStarts))
+            ->capture_default_str();
         dvm::app::AddDeinterlaceOption(app, deinterlace);
         app.add_flag("--live", options.source.live,
                      "process a pipe or FIFO as it comes, dropping frames when behind "

@@ -92,8 +92,8 @@ struct MouthObservation {
 class LipTracker {
  public:
   // Searches with this thread's finder for options.cascade_path (MouthFinder::ForThisThread:
-  // the trackers of a thread share the loaded cascade and find a frame's face once, so
-  // trackers made on one thread are not to be used at once from several).
+  // the trackers made on a thread share the loaded cascade and find a frame's face once,
+  // wherever they run).
   explicit LipTracker(TrackerOptions options);
 
   // Tracks the next frame (CV_8UC3 BGR, frames in order).

@@ -102,6 +102,7 @@ MouthFinder MouthFinder::ForThisThread(const std::string& cascade_path) {
 
 std::optional<cv::Rect> MouthFinder::FindFace(const cv::Mat& gray) {
   CV_Assert(gray.type() == CV_8UC1);
+  std::lock_guard<std::mutex> lock(last_->mutex);
   if (!SamePixels(gray, last_->gray)) {
     last_->face = DetectFace(gray);
     gray.copyTo(last_->gray);

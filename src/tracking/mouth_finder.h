@@ -10,6 +10,7 @@
 //   std::optional<MouthStart> start = finder.FindMouth(bgr, finder.MouthRegion(*face));
 
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -31,7 +32,8 @@ struct MouthStart {
 
 // Copies share the loaded cascade and the last face found (FindFace), so a copy is cheap
 // and the trackers that hold copies (the starts of one video, TrackVideoOptions::starts)
-// find a frame's face once between them; use a finder and its copies from one thread.
+// find a frame's face once between them; FindFace may be called from several threads at
+// once (one cascade runs at a time).
 class MouthFinder {
  public:
   // Throws std::runtime_error naming the file when the cascade cannot be loaded.
@@ -58,6 +60,7 @@ class MouthFinder {
   std::optional<cv::Rect> DetectFace(const cv::Mat& gray);
 
   struct LastFace {
+    std::mutex mutex;  // the cascade's and this
     cv::Mat gray;
     std::optional<cv::Rect> face;
   };

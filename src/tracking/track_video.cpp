@@ -15,6 +15,7 @@
 
 #include "io/atomic_file.h"
 #include "media/video_writer.h"
+#include "tracking/lane_pool.h"
 #include "tracking/lip_tracker.h"
 #include "tracking/overlay.h"
 
@@ -212,6 +213,7 @@ bool TrackVideoOptions::IsValid(std::string* why) const {
   }
   if (overlay_crf < 0 || overlay_crf > 51) return fail("overlay crf must be in 0..51");
   if (starts < 1 || starts > kMaxStarts) return fail("starts must be in 1.." + std::to_string(kMaxStarts));
+  if (threads < 1 || threads > kMaxStarts) return fail("threads must be in 1.." + std::to_string(kMaxStarts));
   return source.IsValid(why);
 }
 
@@ -234,6 +236,7 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
     tracker_options.start_offset_px = kStartOffsets[static_cast<size_t>(k)];
     trackers.emplace_back(tracker_options);
   }
+  LanePool lanes(std::min(options.threads, options.starts));
   TrackCsvStream csv(options.track_path);
   OverlayStream overlay(options.overlay_path, options.overlay_crf, *source);
 
@@ -277,11 +280,8 @@ TrackVideoResult TrackVideo(const TrackVideoOptions& options) {
     if (result.frames == 0 && options.use_roi) CheckRoiInFrame(options.roi, frame, source->name());
     // The frame through every track, timed as work.
     const auto start = std::chrono::steady_clock::now();
-    bool searched = false;
-    for (size_t k = 0; k < trackers.size(); ++k) {
-      seen[k] = track(trackers[k], frame);
-      searched = searched || seen[k].searched;
-    }
+    lanes.Run(static_cast<int>(trackers.size()), [&](int k) { seen[k] = track(trackers[k], frame); });
+    const bool searched = std::any_of(seen.begin(), seen.end(), [](const MouthObservation& s) { return s.searched; });
     count_work(start, searched);
     if (seen.front().implausible_start) ++result.implausible_starts;
     if (seen.front().ok && !held.empty()) {

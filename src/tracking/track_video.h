@@ -50,6 +50,9 @@ struct TrackVideoOptions {
   // depends on its start where the lips hardly stand out from the skin (pale lips, a lit
   // upper lip); the mean of several is steadier, at as many times the tracking work.
   int starts = 1;
+  // Threads the starts run on, each frame (the calling one among them; at most `starts`).
+  // The track is the same whatever the number; 1 keeps to one core, as the speed targets.
+  int threads = 1;
   media::FrameSourceOptions source;  // live mode, capture size and fps, threads
   bool keep_frames = true;    // result.track.frames holds every frame (off for long runs)
   // Pixels of the frames held while the mouth is lost, to be tracked backwards once it is

@@ -3,7 +3,8 @@
 # when present, and the tracker on `dvm render`'s own faces.
 if(TARGET dvm::tracking)
   dvm_add_test(NAME tracking
-    SOURCES drawn_mouth.cpp lip_colour_model_test.cpp lip_template_test.cpp mouth_finder_test.cpp
+    SOURCES drawn_mouth.cpp lane_pool_test.cpp lip_colour_model_test.cpp lip_template_test.cpp
+            mouth_finder_test.cpp
             overlay_test.cpp
             template_fitter_test.cpp
             template_patch_test.cpp

@@ -287,6 +287,10 @@ TEST(TrackVideo, SeveralStartsReportTheMeanOfTracksFromMovedFaceBoxes) {
     most_apart = std::max(most_apart, most - least);
   }
   EXPECT_GT(most_apart, 1.0);  // the starts do move the track: the mean is not one track's
+
+  // On three threads, the same track to the last digit.
+  options.threads = 3;
+  EXPECT_EQ(io::FormatTrack(TrackVideo(options).track), io::FormatTrack(result.track));
 }
 
 TEST(TrackVideo, CommandTracksAY4mStreamOnStandardInput) {
